@@ -17,6 +17,7 @@ FANUC run streamed as CSV peaked at 190 MB resident (measured with ``/usr/bin/ti
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from functools import cached_property
 
 import numpy as np
 
@@ -41,44 +42,74 @@ CHUNK = 10_000
 class Result:
     """Per-sample results (Pinocchio's ``Data``); N samples, n pairs in file order.
 
+    What the stages compute is stored; what follows from it (axes, ``E``, the link states,
+    condition numbers) is derived when first read and kept, so that a long analysis whose
+    reader wants only some of it does not pay for the rest.
+
     Attributes
     ----------
-    linkage : Linkage
+    problem : Problem
+        The equations solved (the linkage, its driven and unknown pairs).
     t : ndarray, shape (N,)
     q, qd, qdd : ndarray, shape (N, n)
         Pair positions, rates and relative accelerations (SI-with-radians, file lengths).
     screws : ndarray, shape (N, n, 6)
         Unit pair screws in the ground frame.
-    axes : ndarray, shape (N, n, 3)
-        Unit vector of each pair's axis (the sliding direction for P pairs).
     adams : ndarray, shape (N, n, 3)
         Adams-style vectors ``α#``.
-    difference : ndarray, shape (N, n, 3)
-        ``E = α# − α s``, perpendicular to the axis.
-    twists, accelerations : dict of str → ndarray, shape (N, 6)
-        Absolute velocity state and reduced acceleration state of every link.
-    condition : ndarray, shape (N,)
-        cond(J) of the weighted equations for the unknown pairs.
     residual : ndarray, shape (N,)
         Weighted pose / loop-closure residual of the position solution.
     branch_switches : tuple of kinacc.tracking.BranchSwitch
         Where the followed path passed from one branch to another (only when allowed).
+    axes : ndarray, shape (N, n, 3)
+        (derived) Unit vector of each pair's axis (the sliding direction for P pairs).
+    difference : ndarray, shape (N, n, 3)
+        (derived) ``E = α# − α s``, perpendicular to the axis.
+    twists, accelerations : dict of str → ndarray, shape (N, 6)
+        (derived) Absolute velocity state and reduced acceleration state of every link.
+    condition : ndarray, shape (N,)
+        (derived) cond₂(J) of the weighted equations for the unknown pairs.
     """
 
-    linkage: Linkage
+    problem: Problem
     t: np.ndarray
     q: np.ndarray
     qd: np.ndarray
     qdd: np.ndarray
     screws: np.ndarray
-    axes: np.ndarray
     adams: np.ndarray
-    difference: np.ndarray
-    twists: dict
-    accelerations: dict
-    condition: np.ndarray
     residual: np.ndarray
     branch_switches: tuple = ()
+
+    @property
+    def linkage(self) -> Linkage:
+        return self.problem.linkage
+
+    @cached_property
+    def axes(self) -> np.ndarray:
+        """The screw's angular part for R and H pairs, its linear part for P pairs."""
+        prismatic = np.array([pair.kind == "P" for pair in self.linkage.pairs])
+        return np.where(prismatic[:, None], self.screws[..., 3:], self.screws[..., :3])
+
+    @cached_property
+    def difference(self) -> np.ndarray:
+        return perpendicular_difference(self.adams, self.qdd, self.screws[..., :3])
+
+    @cached_property
+    def _link_states(self):
+        return link_states(self.linkage, self.screws, self.qd, self.qdd)
+
+    @property
+    def twists(self) -> dict:
+        return self._link_states[0]
+
+    @property
+    def accelerations(self) -> dict:
+        return self._link_states[1]
+
+    @cached_property
+    def condition(self) -> np.ndarray:
+        return self.problem.conditions(self.screws)
 
     @property
     def adams_magnitude(self) -> np.ndarray:
@@ -199,7 +230,7 @@ def finite(result: Result) -> Result:
     """``result`` if every reported number is finite, else an :class:`AnalysisError` at the
     first instant that is not (numbers so large in the file that the arithmetic overflows)."""
     for name, what in (("q", "position"), ("qd", "velocity"), ("qdd", "acceleration"),
-                       ("adams", "Adams-style acceleration"), ("axes", "pair axis")):
+                       ("adams", "Adams-style acceleration"), ("screws", "pair axis")):
         values = getattr(result, name)
         bad = ~np.isfinite(values.reshape(len(values), -1)).all(axis=1)
         if bad.any():
@@ -294,14 +325,8 @@ def concatenate(results) -> Result:
     def join(name):
         return np.concatenate([getattr(r, name) for r in results])
 
-    def join_states(name):
-        return {link: np.concatenate([getattr(r, name)[link] for r in results])
-                for link in getattr(first, name)}
-
-    return Result(first.linkage, join("t"), join("q"), join("qd"), join("qdd"), join("screws"),
-                  join("axes"), join("adams"), join("difference"), join_states("twists"),
-                  join_states("accelerations"), join("condition"), join("residual"),
-                  first.branch_switches)
+    return Result(first.problem, join("t"), join("q"), join("qd"), join("qdd"), join("screws"),
+                  join("adams"), join("residual"), first.branch_switches)
 
 
 def _continue_to(problem, motion, grid_t, Q, at, tol):
@@ -322,9 +347,9 @@ def _continue_to(problem, motion, grid_t, Q, at, tol):
 def rates(problem: Problem, motion: Motion, t, Q, tol: Tolerances = DEFAULT) -> Result:
     """Velocity, acceleration and Adams-style stages at solved configurations, batched.
 
-    ``J_u ω_u = V − J_in ω_in`` and ``J_u α_u = A_R − L − J_in α_in`` (``theory.md``); then the
-    absolute states of the links along the spanning tree,
-    ``V_k = V_i + σ ω $`` and ``A_k = A_i + σ α $ + [V_i, σ ω $]``, and ``α#`` per pair.
+    ``J_u ω_u = V − J_in ω_in`` and ``J_u α_u = A_R − L − J_in α_in`` (``theory.md``); then
+    ``α#`` per pair from the parent links' angular velocities. The links' full states
+    (:func:`link_states`) and the condition numbers are derived when the Result is asked.
     """
     linkage = problem.linkage
     t = np.asarray(t, dtype=float)
@@ -352,14 +377,19 @@ def rates(problem: Problem, motion: Motion, t, Q, tol: Tolerances = DEFAULT) -> 
     acceleration = system.solve(rhs, what="acceleration", times=t)
     qdd[:, unknown] = acceleration.x
 
-    twists, accelerations = link_states(linkage, screws, qd, qdd)
-    axes = frames[..., :3, 2]
-    angular = screws[..., :3]
-    omega_parent = np.stack([twists[p.parent][:, :3] for p in linkage.pairs], axis=1)
-    sharp = adams_style(qdd, qd, angular, omega_parent)
-    return Result(linkage, t, Q, qd, qdd, screws, axes, sharp,
-                  perpendicular_difference(sharp, qdd, angular), twists, accelerations,
-                  velocity.condition, residual)
+    sharp = adams_style(qdd, qd, screws[..., :3], parent_angular_velocities(linkage, screws, qd))
+    return Result(problem, t, Q, qd, qdd, screws, sharp, residual)
+
+
+def parent_angular_velocities(linkage: Linkage, screws, qd):
+    """``Ω_i`` of every pair's parent link along the tree (the angular part of
+    ``V_end = V_start + σ ω $``), shape (N, n, 3) — all that ``α#`` needs of the link states."""
+    omega = {linkage.fixed: np.zeros(screws.shape[:1] + (3,))}
+    for step in linkage.tree_steps:
+        pair = linkage.pairs[step.pair]
+        start, end = (pair.parent, pair.child) if step.sign > 0 else (pair.child, pair.parent)
+        omega[end] = omega[start] + step.sign * qd[:, step.pair, None] * screws[:, step.pair, :3]
+    return np.stack([omega[pair.parent] for pair in linkage.pairs], axis=1)
 
 
 def link_states(linkage: Linkage, screws, qd, qdd):

@@ -83,6 +83,19 @@ class Problem:
         blocks = [columns * c.signs(n) for c in self.constraints]
         return np.concatenate(blocks, axis=-2) if blocks else np.zeros(screws.shape[:-2] + (0, n))
 
+    def weighted_unknown(self, J) -> np.ndarray:
+        """``J_u`` with rows and columns weighted (:meth:`row_weights`, :meth:`column_weights`),
+        shape (N, 6m, n_u): the matrix whose condition is judged."""
+        u = list(self.unknown)
+        return J[:, :, u] * self.row_weights()[None, :, None] * self.column_weights()[u][None, None, :]
+
+    def conditions(self, screws) -> np.ndarray:
+        """cond₂ of the weighted ``J_u`` at configurations with pair screws ``screws``
+        (N, n, 6), shape (N,); 1 where no pair is unknown."""
+        if not self.unknown:
+            return np.ones(screws.shape[0])
+        return condition_numbers(self.weighted_unknown(self.jacobian(screws)))
+
     def lie_screws(self, screws, rates) -> np.ndarray:
         """``L`` of every constraint, stacked: shape (N, 6m)."""
         parts = []
@@ -98,8 +111,36 @@ def _loop_start(linkage: Linkage, loop) -> str:
     return first.parent if loop[0].sign > 0 else first.child
 
 
-#: cond₂ above which :class:`RateSystem` recomputes it from an SVD (see ``_factor_square``).
-EXACT_CONDITION = 1e5
+#: cond₂ above which :func:`condition_numbers` recomputes it from an SVD.
+EXACT_CONDITION = 1e4
+
+
+def condition_numbers(A) -> np.ndarray:
+    """cond₂ of a stack of square matrices ``A`` (N, n, n), from the eigenvalues of ``AᵀA``.
+
+    ``σ² = eig(AᵀA)`` costs two thirds of an SVD; its smallest eigenvalue carries an absolute
+    error ~n ε σ_max², so cond₂ is accurate to ~n ε cond₂² / 2 — 7e-8 relative at cond₂ =
+    :data:`EXACT_CONDITION` — and samples above it are redone by SVD, so the singularity limit
+    (1e8) is judged on exact singular values. Non-square stacks go to the SVD directly.
+    """
+    A = np.asarray(A, dtype=float)
+    if A.shape[0] == 0:
+        return np.zeros(0)
+    if A.shape[-1] != A.shape[-2]:
+        return _svd_condition(A)
+    eig = np.linalg.eigvalsh(np.swapaxes(A, -1, -2) @ A)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        condition = np.sqrt(eig[:, -1] / eig[:, 0])
+    exact = ~(condition <= EXACT_CONDITION)
+    if np.any(exact):
+        condition[exact] = _svd_condition(A[exact])
+    return condition
+
+
+def _svd_condition(A):
+    S = np.linalg.svd(A, compute_uv=False)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(S[:, -1] > 0, S[:, 0] / S[:, -1], np.inf)
 
 
 @dataclass
@@ -107,7 +148,6 @@ class LinearSolution:
     """Solution of ``J_u x = b`` at every sample."""
 
     x: np.ndarray          # (N, n_u), unweighted
-    condition: np.ndarray  # (N,) of the weighted J_u
     residual: np.ndarray   # (N,) relative residual
 
 
@@ -131,11 +171,13 @@ class RateSystem:
         self.N = J.shape[0]
         self.rw = problem.row_weights()
         self.cw = problem.column_weights()[u]
+        self._condition = None
         if not u:
             self.A = None
-            self.condition = np.ones(self.N)
+            self._condition = np.ones(self.N)
+            self.singular = np.zeros(0, dtype=int)
             return
-        self.A = J[:, :, u] * self.rw[None, :, None] * self.cw[None, None, :]
+        self.A = problem.weighted_unknown(J)
         rows, cols = self.A.shape[-2:]
         self.inverse = None
         if rows == cols:
@@ -147,36 +189,47 @@ class RateSystem:
         """Least squares by SVD (rank-deficient loops, chains with fewer than six pairs)."""
         self.U, S, self.Vt = np.linalg.svd(self.A, full_matrices=False)
         with np.errstate(divide="ignore"):
-            self.condition = np.where(S[:, -1] > 0, S[:, 0] / S[:, -1], np.inf)
+            self._condition = np.where(S[:, -1] > 0, S[:, 0] / S[:, -1], np.inf)
         keep = S > S[:, :1] / tol.condition
         self.Sinv = np.where(keep, 1.0 / np.where(keep, S, 1.0), 0.0)
         self.norm_A = S[:, 0]
+        self.singular = np.flatnonzero(~(self._condition <= tol.condition))
 
     def _factor_square(self, tol):
-        """Square systems (a 6-pair arm): the inverse, and cond₂ from the eigenvalues of AᵀA.
+        """Square systems (a 6-pair arm): the inverse, and which samples are singular.
 
-        ``σ² = eig(AᵀA)`` costs a quarter of an SVD; its smallest eigenvalue carries an
-        absolute error ~ε σ_max², so cond₂ is accurate to ~ε cond₂² — 1e-4 relative up to
-        cond₂ = 1e6 — and samples above :data:`EXACT_CONDITION` are redone by SVD, so the
-        singularity limit (1e8) is judged on exact singular values.
+        ``cond₂(A) ≤ κ_F = ‖A‖_F ‖A⁻¹‖_F ≤ n cond₂(A)``, so a sample with ``κ_F`` at or below
+        the limit is regular for certain and only the others (near-singular ones) need their
+        exact cond₂ (:func:`condition_numbers`) to be judged; the condition numbers of all
+        samples are computed only if :attr:`condition` is read. An exactly singular matrix in
+        the stack (LAPACK's zero pivot) sends the whole piece through the exact route.
         """
         A = self.A
-        gram = np.swapaxes(A, -1, -2) @ A
-        eig = np.linalg.eigvalsh(gram)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            condition = np.sqrt(eig[:, -1] / eig[:, 0])
-        norm_A = np.sqrt(np.maximum(eig[:, -1], 0.0))
-        exact = ~(condition <= EXACT_CONDITION)
-        if np.any(exact):
-            S = np.linalg.svd(A[exact], compute_uv=False)
-            with np.errstate(divide="ignore"):
-                condition[exact] = np.where(S[:, -1] > 0, S[:, 0] / S[:, -1], np.inf)
-            norm_A[exact] = S[:, 0]
-        self.condition, self.norm_A = condition, norm_A
-        regular = condition <= tol.condition
-        self.inverse = np.zeros_like(A)
-        if np.any(regular):
-            self.inverse[regular] = np.linalg.inv(A[regular])
+        self.norm_A = np.sqrt(np.einsum("nij,nij->n", A, A))        # ‖A‖_F ≥ σ_max
+        try:
+            with np.errstate(all="ignore"):
+                self.inverse = np.linalg.inv(A)
+            bound = self.norm_A * np.sqrt(np.einsum("nij,nij->n", self.inverse, self.inverse))
+            suspect = np.flatnonzero(~(bound <= tol.condition))
+        except np.linalg.LinAlgError:
+            self.inverse = np.zeros_like(A)
+            suspect = np.arange(self.N)
+        if suspect.size:
+            exact = condition_numbers(A[suspect])
+            regular = exact <= tol.condition
+            if np.any(regular):
+                self.inverse[suspect[regular]] = np.linalg.inv(A[suspect[regular]])
+            self.inverse[suspect[~regular]] = 0.0
+            self.singular = suspect[~regular]
+        else:
+            self.singular = suspect
+
+    @property
+    def condition(self) -> np.ndarray:
+        """cond₂ of the weighted ``J_u`` at every sample, shape (N,)."""
+        if self._condition is None:
+            self._condition = condition_numbers(self.A)
+        return self._condition
 
     def solve(self, rhs, *, what: str, times, check: bool = True) -> LinearSolution:
         """Least-squares solution of ``J_u x = rhs`` (driven pairs' terms already moved over).
@@ -189,7 +242,7 @@ class RateSystem:
         """
         tol = self.tol
         if self.A is None:
-            return LinearSolution(np.zeros((self.N, 0)), self.condition, np.zeros(self.N))
+            return LinearSolution(np.zeros((self.N, 0)), np.zeros(self.N))
         b = rhs * self.rw
         if self.inverse is not None:
             xw = (self.inverse @ b[..., None])[..., 0]
@@ -200,11 +253,10 @@ class RateSystem:
         scale = np.linalg.norm(b, axis=-1) + self.norm_A * np.linalg.norm(xw, axis=-1)
         residual = np.linalg.norm(r, axis=-1) / np.where(scale > 0, scale, 1.0)
         if check:
-            condition = self.condition
-            bad = np.flatnonzero(~(condition <= tol.condition))
-            if bad.size:
-                k = bad[0]
-                raise AnalysisError(f"singular configuration: cond(J) = {condition[k]:.3g} "
+            if self.singular.size:
+                k = self.singular[0]
+                condition = condition_numbers(self.A[k:k + 1])[0]
+                raise AnalysisError(f"singular configuration: cond(J) = {condition:.3g} "
                                     f"(limit {tol.condition:.0e}); {what} is unbounded here",
                                     t=float(times[k]))
             bad = np.flatnonzero(~(residual <= tol.consistency))
@@ -214,7 +266,7 @@ class RateSystem:
                                     f"{residual[k]:.3g} (limit {tol.consistency:.0e}); the "
                                     f"prescribed motion is not possible for this linkage",
                                     t=float(times[k]))
-        return LinearSolution(xw * self.cw, self.condition, residual)
+        return LinearSolution(xw * self.cw, residual)
 
 
 def solve_rates(problem: Problem, J, rhs, *, what: str, times, tol: Tolerances = DEFAULT,

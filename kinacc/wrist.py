@@ -787,9 +787,4 @@ def conditions_of(problem: Problem, q):
     """cond(J) of the weighted rate equations at configurations ``q`` (M, 6), shape (M,)."""
     from .kinematics import pair_screws
 
-    J = problem.jacobian(pair_screws(problem.linkage, pair_axes(problem.linkage, q)))
-    u = list(problem.unknown)
-    A = J[:, :, u] * problem.row_weights()[None, :, None] * problem.column_weights()[u]
-    S = np.linalg.svd(A, compute_uv=False)
-    with np.errstate(divide="ignore"):
-        return np.where(S[:, -1] > 0, S[:, 0] / S[:, -1], np.inf)
+    return problem.conditions(pair_screws(problem.linkage, pair_axes(problem.linkage, q)))

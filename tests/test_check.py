@@ -98,8 +98,9 @@ def test_perturbed_accelerations_fail_acceleration_and_axial(fanuc, monkeypatch)
 
     _perturb(monkeypatch, change)
     failed = _failed(*fanuc)
-    assert set(failed) == {"acceleration", "axial"}
-    assert failed["acceleration"].where == "2-3" and failed["axial"].where == "2-3"
+    # E is derived as α# − α s (Result.difference), so a wrong α tilts E off ⟂ s as well
+    assert set(failed) == {"acceleration", "axial", "perpendicular"}
+    assert {failed[name].where for name in failed} == {"2-3"}
 
 
 def test_perturbed_velocities_fail_velocity(four_bar, monkeypatch):
@@ -110,18 +111,23 @@ def test_perturbed_velocities_fail_velocity(four_bar, monkeypatch):
 
     _perturb(monkeypatch, change)
     failed = _failed(*four_bar)
-    assert set(failed) == {"velocity"}
+    # the links' velocity states are derived from the pair rates (Result.twists): a wrong rate
+    # moves the links it drives as well
+    assert set(failed) == {"velocity", "link_angular_velocity"}
     assert failed["velocity"].where == "1-2"
     assert failed["velocity"].error == pytest.approx(1e-5, rel=1e-2)
 
 
 def test_wrong_link_angular_velocity_fails(fanuc, monkeypatch):
-    def change(result):
-        twists = dict(result.twists)
-        twists["4"] = twists["4"] + np.array([0, 0, 1e-4, 0, 0, 0])
-        return dataclasses.replace(result, twists=twists)
+    real = analysis.link_states
 
-    _perturb(monkeypatch, change)
+    def perturbed(*args):
+        twists, accelerations = real(*args)
+        twists = dict(twists)
+        twists["4"] = twists["4"] + np.array([0, 0, 1e-4, 0, 0, 0])
+        return twists, accelerations
+
+    monkeypatch.setattr(analysis, "link_states", perturbed)
     failed = _failed(*fanuc)
     assert set(failed) == {"link_angular_velocity"}
     assert failed["link_angular_velocity"].where == "link 4"
