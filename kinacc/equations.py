@@ -16,6 +16,7 @@ sense with the residual checked (spherical and planar loops have rank 3).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -32,6 +33,13 @@ class Constraint:
     kind: str
     start: str
     steps: tuple
+
+    @cached_property
+    def order(self):
+        """The pairs the walk crosses, in order, and the signs ``σ`` it crosses them with:
+        an index array and a float array, shape (len(steps),) each."""
+        return (np.array([s.pair for s in self.steps], dtype=np.intp),
+                np.array([float(s.sign) for s in self.steps]))
 
     def signs(self, n_pairs: int) -> np.ndarray:
         """Signed incidence ``σ`` of the walk over all pairs, shape (n,)."""
@@ -100,8 +108,8 @@ class Problem:
         """``L`` of every constraint, stacked: shape (N, 6m)."""
         parts = []
         for c in self.constraints:
-            ordered = np.stack([s.sign * rates[:, s.pair, None] * screws[:, s.pair]
-                                for s in c.steps], axis=1)
+            pairs, signs = c.order
+            ordered = screws[:, pairs] * (rates[:, pairs] * signs)[..., None]
             parts.append(lie_screw(ordered))
         return np.concatenate(parts, axis=-1) if parts else np.zeros((rates.shape[0], 0))
 

@@ -112,7 +112,12 @@ def lie_product(a, b):
 def lie_screw(rate_screws):
     """Lie screw of a chain, ``L = Σ_{i<k} [ω_i $_i , ω_k $_k]`` (``theory.md``, serial chain).
 
-    Computed in one pass as ``Σ_k [Σ_{i<k} ω_i $_i , ω_k $_k]`` (the Lie product is bilinear).
+    The Lie product is bilinear, so ``L = Σ_k [B_k, r_k]`` with ``B_k = Σ_{i<k} r_i`` and
+    ``r_k = ω_k $_k``; every cross product in it is an antisymmetric part of the one matrix
+    ``M = Σ_k B_k r_kᵀ`` (a batched matrix product):
+    ``Σ_k B_k^ω × r_k^ω = axial(M_ωω)`` and
+    ``Σ_k (B_k^ω × r_k^v − r_k^ω × B_k^v) = axial(M_ωv − M_vωᵀ)``,
+    with ``axial(X) = (X_12 − X_21, X_20 − X_02, X_01 − X_10)``.
 
     Parameters
     ----------
@@ -123,9 +128,17 @@ def lie_screw(rate_screws):
     -------
     L : ndarray, shape (..., 6)
     """
-    rate_screws = np.asarray(rate_screws, dtype=float)
-    before = np.cumsum(rate_screws, axis=-2) - rate_screws  # Σ_{i<k} ω_i $_i
-    return lie_product(before, rate_screws).sum(axis=-2)
+    r = np.asarray(rate_screws, dtype=float)
+    before = np.cumsum(r, axis=-2) - r                       # B_k = Σ_{i<k} r_i
+    M = np.swapaxes(before, -1, -2) @ r                      # M[b, c] = Σ_k B_kb r_kc
+    angular = M[..., :3, :3]
+    dual = M[..., :3, 3:] - np.swapaxes(M[..., 3:, :3], -1, -2)
+    L = np.empty(r.shape[:-2] + (6,))
+    for out, X in ((L[..., :3], angular), (L[..., 3:], dual)):
+        out[..., 0] = X[..., 1, 2] - X[..., 2, 1]
+        out[..., 1] = X[..., 2, 0] - X[..., 0, 2]
+        out[..., 2] = X[..., 0, 1] - X[..., 1, 0]
+    return L
 
 
 def point_velocity(V, P):
