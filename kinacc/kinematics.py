@@ -10,7 +10,6 @@ from __future__ import annotations
 import numpy as np
 
 from .model import Linkage, Step
-from .screw import cross
 from .transform import apply_screw_motion_z, invert
 
 
@@ -71,20 +70,33 @@ def configuration(linkage: Linkage, q):
     for step in linkage.tree_steps:
         pair = linkage.pairs[step.pair]
         if step.sign > 0:
-            frame = _axis_frame(pair, poses[pair.parent], q[:, step.pair])
-            frames[:, step.pair] = frame
+            frame = frames[:, step.pair]
+            _axis_frame(pair, poses[pair.parent], q[:, step.pair], out=frame,
+                        fixed=pair.parent == linkage.fixed)
             done[step.pair] = True
-            poses[pair.child] = frame if pair.after_is_identity else frame @ pair.after
+            poses[pair.child] = frame if pair.after_is_identity else times(frame, pair.after)
         else:
             poses[pair.parent] = poses[pair.child] @ step_transform(linkage, step, q)
     for j in np.flatnonzero(~done):
         pair = linkage.pairs[j]
-        frames[:, j] = _axis_frame(pair, poses[pair.parent], q[:, j])
+        _axis_frame(pair, poses[pair.parent], q[:, j], out=frames[:, j],
+                    fixed=pair.parent == linkage.fixed)
     return poses, frames
 
 
-def _axis_frame(pair, ground2parent, q):
-    return apply_screw_motion_z(ground2parent @ pair.before, pair.kind, q, pair.pitch)
+def times(T, C):
+    """``T · C`` for a stack ``T`` (N, 4, 4) and one constant ``C`` (4, 4), as one matrix
+    product of the stacked rows (one BLAS call instead of N small ones)."""
+    if not T.flags.c_contiguous:
+        return T @ C
+    return (T.reshape(-1, 4) @ C).reshape(T.shape)
+
+
+def _axis_frame(pair, ground2parent, q, out=None, fixed=False):
+    """``ground2parent · before · Z(q)`` (into ``out`` if given); ``fixed``: the parent is the
+    fixed link (``ground2parent`` is the identity)."""
+    start = pair.before if fixed else times(ground2parent, pair.before)
+    return apply_screw_motion_z(start, pair.kind, q, pair.pitch, out=out)
 
 
 def pair_axes(linkage: Linkage, q, poses=None):
@@ -120,10 +132,19 @@ def pair_screws(linkage: Linkage, frames):
     """
     s = frames[..., :3, 2]
     p = frames[..., :3, 3]
-    angular = np.array([pair.kind != "P" for pair in linkage.pairs], dtype=float)[:, None]
-    pitch = np.array([pair.pitch if pair.kind == "H" else 0.0 for pair in linkage.pairs])[:, None]
-    linear = np.where(angular > 0, pitch * s + cross(p, s), s)
-    return np.concatenate([angular * s, linear], axis=-1)
+    screws = np.empty(s.shape[:-1] + (6,))
+    screws[..., :3] = s
+    m = screws[..., 3:]                                     # p × s, written in place
+    m[..., 0] = p[..., 1] * s[..., 2] - p[..., 2] * s[..., 1]
+    m[..., 1] = p[..., 2] * s[..., 0] - p[..., 0] * s[..., 2]
+    m[..., 2] = p[..., 0] * s[..., 1] - p[..., 1] * s[..., 0]
+    for j, pair in enumerate(linkage.pairs):
+        if pair.kind == "P":
+            screws[..., j, :3] = 0.0
+            screws[..., j, 3:] = s[..., j, :]
+        elif pair.kind == "H" and pair.pitch:
+            screws[..., j, 3:] += pair.pitch * s[..., j, :]
+    return screws
 
 
 def walk_transform(linkage: Linkage, steps, q):
