@@ -330,10 +330,11 @@ def _position_rank1(x, p, M1, M2, rank1):
     ok = disc >= -TANGENCY_SLACK * m2
     tau = np.sqrt(np.maximum(disc, 0.0))
     tau = np.stack([tau, -tau], -1)                                     # (N, 2, 2)
-    v_perp = np.array([-v_max[1], v_max[0]])
-    r = gamma[..., None, None] * v_max + tau[..., None] * v_perp        # (N, 2, 2, 2)
-    r = np.where(ok[..., None, None], r, np.nan)
-    q2 = np.arctan2(r[..., 1], r[..., 0]) - np.arctan2(g[..., 1], g[..., 0])[..., None]
+    # r = γ v_max + τ v_⊥ with v_⊥ = (−v_max,y, v_max,x), by components: (N, 2, 2) each
+    gamma = np.where(ok, gamma, np.nan)[..., None]
+    r_x = gamma * v_max[0] - tau * v_max[1]
+    r_y = gamma * v_max[1] + tau * v_max[0]
+    q2 = np.arctan2(r_y, r_x) - np.arctan2(g[..., 1], g[..., 0])[..., None]
     degenerate |= np.any(m2 < (DEGENERATE * L) ** 2, axis=-1)
     q3 = np.broadcast_to(q3[..., None], q2.shape)
     g = np.broadcast_to(g[:, :, None], q2.shape + (3,))
@@ -346,10 +347,11 @@ def _first_angle(x, M1, q2, g, L):
     """``q1`` with ``x = Z(q1) f``, ``f = M1 Z(q2) g``: ``atan2(x_y, x_x) − atan2(f_y, f_x)``."""
     R, t = M1[:3, :3], M1[:3, 3]
     c, s = np.cos(q2), np.sin(q2)
-    zg = np.stack([c * g[..., 0] - s * g[..., 1], s * g[..., 0] + c * g[..., 1], g[..., 2]], -1)
-    f = zg @ R.T + t
+    zg = (c * g[..., 0] - s * g[..., 1], s * g[..., 0] + c * g[..., 1], g[..., 2])   # Z(q2) g
+    f_x, f_y = (_combine([(R[i, 0], zg[0]), (R[i, 1], zg[1]), (R[i, 2], zg[2])], c) + t[i]
+                for i in (0, 1))
     xb = x.reshape((x.shape[0],) + (1,) * (q2.ndim - 1) + (3,))
-    return np.arctan2(xb[..., 1], xb[..., 0]) - np.arctan2(f[..., 1], f[..., 0])
+    return np.arctan2(xb[..., 1], xb[..., 0]) - np.arctan2(f_y, f_x)
 
 
 def _position_quartic(x, p, M1, M2, L):
@@ -473,8 +475,8 @@ def orientation_solutions(arm: WristArm, q123, R_target):
     """``(q4, q5, q6)`` for each position solution (module docstring).
 
     Only two columns of ``U`` are needed, ``u = U e_x`` and ``w = U e_z``; they are the rows 0
-    and 2 of ``Uᵀ = R_E6 R*ᵀ R_B1 Z(q1) R_M1 Z(q2) R_M2 Z(q3) R_A3 R_B4``. Then
-    ``q6 = atan2(x_y, x_x)`` with ``xᵀ = uᵀ Z(q4) N1 Z(q5) N2`` (the first column of Z(q6)).
+    and 2 of ``Uᵀ = R_E6 R*ᵀ R_B1 Z(q1) R_M1 Z(q2) R_M2 Z(q3) R_A3 R_B4``. Then q6 from the
+    row ``(Z(q4) N1 e_z)ᵀ U = (N2ᵀ e_z)ᵀ Z(q6)`` (comment below).
 
     Parameters
     ----------
@@ -487,9 +489,12 @@ def orientation_solutions(arm: WristArm, q123, R_target):
     q : ndarray, shape (N, 4, 2, 3)
         The ``+`` root of q5 first; NaN where none.
     """
-    S = (arm.R_E6[[0, 2]] @ np.swapaxes(R_target, -1, -2)) @ arm.R_B1          # (N, 2, 3)
-    u = tuple(S[:, 0, j, None] for j in range(3))                              # (N, 1) each
-    w = tuple(S[:, 1, j, None] for j in range(3))
+    # uᵀ = e_xᵀ R_E6 R*ᵀ R_B1 = (R* R_E6ᵀ e_x)ᵀ R_B1, wᵀ likewise with e_z: BLAS products
+    # of all samples' rows at once
+    N = R_target.shape[0]
+    target_rows = np.ascontiguousarray(R_target).reshape(-1, 3)
+    u, w = ((target_rows @ arm.R_E6[i]).reshape(N, 3) @ arm.R_B1 for i in (0, 2))
+    u, w = tuple(u[:, j, None] for j in range(3)), tuple(w[:, j, None] for j in range(3))
     for k, C in enumerate((arm.R_M1, arm.R_M2, arm.R_A3 @ arm.R_B4)):
         c, s = np.cos(q123[..., k]), np.sin(q123[..., k])                      # (N, 4)
         u, w = _row_c(_row_z(u, c, s), C), _row_c(_row_z(w, c, s), C)
@@ -503,9 +508,16 @@ def orientation_solutions(arm: WristArm, q123, R_target):
     Z5v = (c5 * v[0] - s5 * v[1], s5 * v[0] + c5 * v[1], np.full(q5.shape, v[2]))
     h = _row_c(Z5v, arm.N1.T)                                                 # N1 Z(q5) v
     q4 = np.arctan2(w[1], w[0])[..., None] - np.arctan2(h[1], h[0])
-    x = tuple(np.broadcast_to(part[..., None], q4.shape) for part in u)
-    x = _row_c(_row_z(_row_c(_row_z(x, np.cos(q4), np.sin(q4)), arm.N1), c5, s5), arm.N2)
-    q6 = np.arctan2(x[1], x[0])
+    # q6: with n1 = N1 e_z (axis 5 after pair 4), n1ᵀ Z(q4)ᵀ U = e_zᵀ N2 Z(q6) = mᵀ Z(q6),
+    # m = N2ᵀ e_z; the row ℓ = (Z(q4) n1)ᵀ U has ℓ_x = (Z(q4) n1)·u, ℓ_y = (Z(q4) n1)·(w × u)
+    # and (ℓ_x, ℓ_y) = (m_x c6 + m_y s6, m_y c6 − m_x s6) — a rotation of (m_x, m_y) by −q6.
+    n1, m = arm.N1 @ _EZ, arm.N2.T @ _EZ
+    c4, s4 = np.cos(q4), np.sin(q4)
+    a = (c4 * n1[0] - s4 * n1[1], s4 * n1[0] + c4 * n1[1], n1[2])           # Z(q4) n1
+    y = (w[1] * u[2] - w[2] * u[1], w[2] * u[0] - w[0] * u[2], w[0] * u[1] - w[1] * u[0])
+    lx = sum(a[i] * u[i][..., None] for i in range(3))
+    ly = sum(a[i] * y[i][..., None] for i in range(3))
+    q6 = np.arctan2(m[1] * lx - m[0] * ly, m[0] * lx + m[1] * ly)
     return np.stack([q4, q5, q6], -1)
 
 
