@@ -24,10 +24,10 @@ import numpy as np
 from .adams import adams_style, perpendicular_difference
 from .equations import Problem, RateSystem
 from .errors import AnalysisError, InputError
-from .kinematics import configuration, pair_screws
+from .kinematics import pair_screws, walk
 from .model import Linkage
 from .motion import Branch, Motion, TimeGrid
-from .position import advance, closure_error, follow, prescribe, rates_at, solve_start
+from .position import advance, closure_residual, follow, prescribe, rates_at, solve_start
 from .screw import lie_product
 from .tolerances import DEFAULT, Tolerances
 
@@ -50,6 +50,8 @@ class Result:
     ----------
     problem : Problem
         The equations solved (the linkage, its driven and unknown pairs).
+    motion : Motion
+        The motion analysed.
     t : ndarray, shape (N,)
     q, qd, qdd : ndarray, shape (N, n)
         Pair positions, rates and relative accelerations (SI-with-radians, file lengths).
@@ -57,8 +59,6 @@ class Result:
         Unit pair screws in the ground frame.
     adams : ndarray, shape (N, n, 3)
         Adams-style vectors ``α#``.
-    residual : ndarray, shape (N,)
-        Weighted pose / loop-closure residual of the position solution.
     branch_switches : tuple of kinacc.tracking.BranchSwitch
         Where the followed path passed from one branch to another (only when allowed).
     axes : ndarray, shape (N, n, 3)
@@ -69,16 +69,18 @@ class Result:
         (derived) Absolute velocity state and reduced acceleration state of every link.
     condition : ndarray, shape (N,)
         (derived) cond₂(J) of the weighted equations for the unknown pairs.
+    residual : ndarray, shape (N,)
+        (derived) Weighted pose / loop-closure residual of the position solution.
     """
 
     problem: Problem
+    motion: Motion
     t: np.ndarray
     q: np.ndarray
     qd: np.ndarray
     qdd: np.ndarray
     screws: np.ndarray
     adams: np.ndarray
-    residual: np.ndarray
     branch_switches: tuple = ()
 
     @property
@@ -110,6 +112,10 @@ class Result:
     @cached_property
     def condition(self) -> np.ndarray:
         return self.problem.conditions(self.screws)
+
+    @cached_property
+    def residual(self) -> np.ndarray:
+        return closure_residual(self.problem, self.q, prescribe(self.problem, self.motion, self.t))
 
     @property
     def adams_magnitude(self) -> np.ndarray:
@@ -325,8 +331,8 @@ def concatenate(results) -> Result:
     def join(name):
         return np.concatenate([getattr(r, name) for r in results])
 
-    return Result(first.problem, join("t"), join("q"), join("qd"), join("qdd"), join("screws"),
-                  join("adams"), join("residual"), first.branch_switches)
+    return Result(first.problem, first.motion, join("t"), join("q"), join("qd"), join("qdd"),
+                  join("screws"), join("adams"), first.branch_switches)
 
 
 def _continue_to(problem, motion, grid_t, Q, at, tol):
@@ -349,16 +355,15 @@ def rates(problem: Problem, motion: Motion, t, Q, tol: Tolerances = DEFAULT) -> 
 
     ``J_u ω_u = V − J_in ω_in`` and ``J_u α_u = A_R − L − J_in α_in`` (``theory.md``); then
     ``α#`` per pair from the parent links' angular velocities. The links' full states
-    (:func:`link_states`) and the condition numbers are derived when the Result is asked.
+    (:func:`link_states`), the condition numbers and the closure residuals are derived when
+    the Result is asked for them.
     """
     linkage = problem.linkage
     t = np.asarray(t, dtype=float)
     prescribed = prescribe(problem, motion, t)
     Q = np.array(Q, dtype=float)
     Q[:, list(problem.known)] = prescribed.q
-    poses, frames = configuration(linkage, Q)
-    residual = np.linalg.norm(closure_error(problem, Q, prescribed, poses) * problem.row_weights(),
-                              axis=-1) if problem.constraints else np.zeros(len(t))
+    _, frames = walk(linkage, Q)
     screws = pair_screws(linkage, frames)
     J = problem.jacobian(screws)
     known, unknown = list(problem.known), list(problem.unknown)
@@ -378,7 +383,7 @@ def rates(problem: Problem, motion: Motion, t, Q, tol: Tolerances = DEFAULT) -> 
     qdd[:, unknown] = acceleration.x
 
     sharp = adams_style(qdd, qd, screws[..., :3], parent_angular_velocities(linkage, screws, qd))
-    return Result(problem, t, Q, qd, qdd, screws, sharp, residual)
+    return Result(problem, motion, t, Q, qd, qdd, screws, sharp)
 
 
 def parent_angular_velocities(linkage: Linkage, screws, qd):

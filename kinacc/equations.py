@@ -37,9 +37,12 @@ class Constraint:
     @cached_property
     def order(self):
         """The pairs the walk crosses, in order, and the signs ``σ`` it crosses them with:
-        an index array and a float array, shape (len(steps),) each."""
-        return (np.array([s.pair for s in self.steps], dtype=np.intp),
-                np.array([float(s.sign) for s in self.steps]))
+        an index array (a slice for pairs 0, 1, … in file order) and a float array, or None
+        where every sign is +1."""
+        pairs = [s.pair for s in self.steps]
+        signs = np.array([float(s.sign) for s in self.steps])
+        index = slice(0, len(pairs)) if pairs == list(range(len(pairs))) else np.array(pairs)
+        return index, None if np.all(signs == 1.0) else signs
 
     def signs(self, n_pairs: int) -> np.ndarray:
         """Signed incidence ``σ`` of the walk over all pairs, shape (n,)."""
@@ -109,8 +112,10 @@ class Problem:
         parts = []
         for c in self.constraints:
             pairs, signs = c.order
-            ordered = screws[:, pairs] * (rates[:, pairs] * signs)[..., None]
-            parts.append(lie_screw(ordered))
+            crossed = rates[:, pairs] if signs is None else rates[:, pairs] * signs
+            parts.append(lie_screw(screws[:, pairs] * crossed[..., None]))
+        if len(parts) == 1:
+            return parts[0]
         return np.concatenate(parts, axis=-1) if parts else np.zeros((rates.shape[0], 0))
 
 

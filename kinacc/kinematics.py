@@ -62,25 +62,30 @@ def configuration(linkage: Linkage, q):
     frames : ndarray, shape (N, n, 4, 4)
         Axis frames (z along the pair's axis), as :func:`pair_axes`.
     """
+    poses, frames = walk(linkage, q)
+    return poses, np.stack(frames, axis=1)
+
+
+def walk(linkage: Linkage, q):
+    """:func:`configuration` with the axis frames as a list of n stacks (N, 4, 4), one per pair
+    in file order — each contiguous, as the stages that read them prefer."""
     q = np.asarray(q, dtype=float)
     N = q.shape[0]
     poses = {linkage.fixed: np.broadcast_to(np.eye(4), (N, 4, 4))}
-    frames = np.empty(q.shape + (4, 4))
-    done = np.zeros(q.shape[1], dtype=bool)
+    frames = [None] * q.shape[1]
     for step in linkage.tree_steps:
         pair = linkage.pairs[step.pair]
         if step.sign > 0:
-            frame = frames[:, step.pair]
-            _axis_frame(pair, poses[pair.parent], q[:, step.pair], out=frame,
-                        fixed=pair.parent == linkage.fixed)
-            done[step.pair] = True
+            frame = frames[step.pair] = _axis_frame(pair, poses[pair.parent], q[:, step.pair],
+                                                    fixed=pair.parent == linkage.fixed)
             poses[pair.child] = frame if pair.after_is_identity else times(frame, pair.after)
         else:
             poses[pair.parent] = poses[pair.child] @ step_transform(linkage, step, q)
-    for j in np.flatnonzero(~done):
-        pair = linkage.pairs[j]
-        _axis_frame(pair, poses[pair.parent], q[:, j], out=frames[:, j],
-                    fixed=pair.parent == linkage.fixed)
+    for j, frame in enumerate(frames):
+        if frame is None:
+            pair = linkage.pairs[j]
+            frames[j] = _axis_frame(pair, poses[pair.parent], q[:, j],
+                                    fixed=pair.parent == linkage.fixed)
     return poses, frames
 
 
@@ -92,11 +97,11 @@ def times(T, C):
     return (T.reshape(-1, 4) @ C).reshape(T.shape)
 
 
-def _axis_frame(pair, ground2parent, q, out=None, fixed=False):
-    """``ground2parent · before · Z(q)`` (into ``out`` if given); ``fixed``: the parent is the
-    fixed link (``ground2parent`` is the identity)."""
+def _axis_frame(pair, ground2parent, q, fixed=False):
+    """``ground2parent · before · Z(q)``; ``fixed``: the parent is the fixed link
+    (``ground2parent`` is the identity)."""
     start = pair.before if fixed else times(ground2parent, pair.before)
-    return apply_screw_motion_z(start, pair.kind, q, pair.pitch, out=out)
+    return apply_screw_motion_z(start, pair.kind, q, pair.pitch)
 
 
 def pair_axes(linkage: Linkage, q, poses=None):
@@ -123,15 +128,18 @@ def pair_screws(linkage: Linkage, frames):
 
     Parameters
     ----------
-    frames : ndarray, shape (N, n, 4, 4)
-        From :func:`pair_axes`.
+    frames : ndarray, shape (N, n, 4, 4), or list of n ndarrays of shape (N, 4, 4)
+        From :func:`pair_axes` or :func:`configuration` (an array), or :func:`walk` (a list).
 
     Returns
     -------
     screws : ndarray, shape (N, n, 6)
     """
-    s = frames[..., :3, 2]
-    p = frames[..., :3, 3]
+    if isinstance(frames, list):
+        s = np.stack([frame[:, :3, 2] for frame in frames], axis=1)
+        p = np.stack([frame[:, :3, 3] for frame in frames], axis=1)
+    else:
+        s, p = frames[..., :3, 2], frames[..., :3, 3]
     screws = np.empty(s.shape[:-1] + (6,))
     screws[..., :3] = s
     m = screws[..., 3:]                                     # p × s, written in place

@@ -96,6 +96,14 @@ def closure_error(problem: Problem, q, prescribed: Prescribed, poses=None):
     return np.concatenate(parts, axis=-1) if parts else np.zeros((q.shape[0], 0))
 
 
+def closure_residual(problem: Problem, q, prescribed: Prescribed):
+    """Norm of the weighted :func:`closure_error` at every sample, shape (N,); 0 without
+    constraints."""
+    if not problem.constraints:
+        return np.zeros(len(q))
+    return np.linalg.norm(closure_error(problem, q, prescribed) * problem.row_weights(), axis=-1)
+
+
 @dataclass
 class NewtonResult:
     q: np.ndarray        # (n,)

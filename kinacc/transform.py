@@ -87,7 +87,7 @@ def screw_motion_z(kind, q, pitch=0.0):
     return T
 
 
-def apply_screw_motion_z(T, kind, q, pitch=0.0, out=None):
+def apply_screw_motion_z(T, kind, q, pitch=0.0):
     """``T · Z(q)`` without forming ``Z(q)`` (:func:`screw_motion_z`): a rotation about z mixes
     the first two columns, ``(x, y) → (x cos q + y sin q, −x sin q + y cos q)``, and a
     translation along z adds ``q`` (or ``h q``) times the third column to the fourth.
@@ -97,19 +97,13 @@ def apply_screw_motion_z(T, kind, q, pitch=0.0, out=None):
     T : ndarray, shape (..., 4, 4)
     q : ndarray, shape (...)
 
-    out : ndarray, shape (..., 4, 4), optional
-        Where to write the result (it may not share memory with ``T``).
-
     Returns
     -------
     T_Z : ndarray, shape (..., 4, 4)
-        A new array, or ``out``.
+        A new array.
     """
     q = np.asarray(q, dtype=float)
-    if out is None:
-        out = np.array(np.broadcast_to(T, q.shape + (4, 4)))
-    else:
-        out[...] = T
+    out = np.array(np.broadcast_to(T, q.shape + (4, 4)))
     if kind != "P":
         c, s = np.cos(q)[..., None], np.sin(q)[..., None]
         x, y = out[..., :, 0].copy(), out[..., :, 1]
