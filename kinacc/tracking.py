@@ -18,6 +18,11 @@ all slots are composed by a prefix scan). The followed path is checked, in time 
   means the motion passes through a singular configuration and leaves the branch for another;
 * **no meeting** — no other solution at the instant is within ``Tolerances.branch_meet``.
 
+Away from other branches the matching provably keeps the slot and finds nothing, so
+:func:`_one_slot` first computes the followed slot alone (and its wrist partner) with lower
+bounds for the distance to the others; only where it cannot prove that does the matching over
+all candidates run — with the same result where both apply, to the last bit.
+
 The followed solutions are then checked against their poses by forward kinematics (to
 :data:`kinacc.wrist.POSE_TOLERANCE`, Newton-polished where needed) and unwrapped into
 continuous angles.
@@ -43,6 +48,9 @@ from .tolerances import DEFAULT, Tolerances
 DEAD = wrist.MAX_SOLUTIONS  # the absorbing "no solution" slot of the transition maps
 #: Slot changes followed one at a time before the prefix scan of all slots takes over.
 LINEAR_CHANGES = 16
+#: Rounding allowance (rad) in :func:`_one_slot`'s proof that the nearest-slot match keeps the
+#: slot: its distances are computed with errors ~1e-15, far below this.
+SLOT_MARGIN = 1e-9
 
 #: What each singularity function's zero means, for messages.
 CONDITIONS = {
@@ -206,6 +214,9 @@ def follow(arm, motion, t, pose, q0, tol: Tolerances = DEFAULT, allow_switch: bo
         Unwrapped, continuous from ``q0``.
     switches : list of BranchSwitch
     """
+    Q = _one_slot(arm, t, pose, q0, tol)
+    if Q is not None:
+        return _finish(arm, t, Q, pose, q0), []
     cand, degenerate = wrist.candidates(arm, pose)
     if np.any(degenerate):
         k = int(np.argmax(degenerate))
@@ -266,11 +277,14 @@ def follow(arm, motion, t, pose, q0, tol: Tolerances = DEFAULT, allow_switch: bo
                                 "continue, or change the motion or the branch", t=when)
         switches.append(switch)
         scan_from = k + 1
-    Q = cand[np.arange(N), slots]
-    Q = _verify(arm, t, Q, pose)
-    Q = np.unwrap(Q, axis=0)
+    return _finish(arm, t, cand[np.arange(N), slots], pose, q0), switches
+
+
+def _finish(arm, t, Q, pose, q0):
+    """The followed solutions verified (:func:`_verify`) and unwrapped, continuous from ``q0``."""
+    Q = np.unwrap(_verify(arm, t, Q, pose), axis=0)
     Q += 2 * math.pi * np.round((q0 - Q[0]) / (2 * math.pi))
-    return Q, switches
+    return Q
 
 
 def _nearest(cand, q, valid):
@@ -350,29 +364,7 @@ def _first_event(arm, t, cand, slots, scan_from, tol, refined=frozenset()):
         lo = max(scan_from - 2, 0)
         Q = cand[np.arange(lo, stop), slots[lo:stop]]                   # rows lo … stop−1
         row = ks - lo
-        # jump from the extrapolated path
-        prev = Q[row - 1]
-        pred = prev.copy()
-        two = row >= 2
-        if np.any(two):
-            k2 = ks[two]
-            ratio = ((t[k2] - t[k2 - 1]) / (t[k2 - 1] - t[k2 - 2]))[:, None]
-            step = Q[row[two] - 1] - Q[row[two] - 2]
-            step -= 2 * math.pi * np.rint(step / (2 * math.pi))
-            pred[two] = prev[two] + ratio * step
-        jump = _wrapped_distance(Q[row], pred, in_range=False)
-        bad = np.flatnonzero((jump > tol.max_step) & ~np.isin(ks, list(refined)))
-        if bad.size:
-            events.append((int(ks[bad[0]]), 2, ("jump", int(ks[bad[0]]), float(jump[bad[0]]))))
-        # crossing of a singular surface: a singularity function changes sign
-        values, labels = wrist.singularity_functions(arm, Q)
-        change = np.sign(values[row]) * np.sign(values[row - 1]) < 0
-        crossed = np.flatnonzero(np.any(change, axis=-1))
-        if crossed.size:
-            c = crossed[0]
-            which = int(np.argmax(change[c]))
-            a, b = values[row[c] - 1, which], values[row[c], which]
-            events.append((int(ks[c]), 3, ("cross", int(ks[c]), (labels[which], a / (a - b)))))
+        events += _path_events(arm, t, Q, ks, row, tol, refined)
         # meeting: another solution at the same instant within branch_meet
         d = _wrapped_distance(cand[ks], Q[row][:, None, :])
         d[np.arange(len(ks)), slots[ks]] = np.inf
@@ -383,6 +375,85 @@ def _first_event(arm, t, cand, slots, scan_from, tol, refined=frozenset()):
     if not events:
         return None
     return min(events, key=lambda e: (e[0], e[1]))[2]
+
+
+def _path_events(arm, t, Q, ks, row, tol, refined=frozenset()):
+    """The jump and crossing events of the path ``Q`` (rows: instants ``ks − row`` onwards)
+    at instants ``ks`` (``Q[row]`` is the path there), as ``(k, priority, event)`` tuples."""
+    events = []
+    # jump from the extrapolated path
+    prev = Q[row - 1]
+    pred = prev.copy()
+    two = row >= 2
+    if np.any(two):
+        k2 = ks[two]
+        ratio = ((t[k2] - t[k2 - 1]) / (t[k2 - 1] - t[k2 - 2]))[:, None]
+        step = Q[row[two] - 1] - Q[row[two] - 2]
+        step -= 2 * math.pi * np.rint(step / (2 * math.pi))
+        pred[two] = prev[two] + ratio * step
+    jump = _wrapped_distance(Q[row], pred, in_range=False)
+    bad = np.flatnonzero((jump > tol.max_step) & ~np.isin(ks, list(refined)))
+    if bad.size:
+        events.append((int(ks[bad[0]]), 2, ("jump", int(ks[bad[0]]), float(jump[bad[0]]))))
+    # crossing of a singular surface: a singularity function changes sign
+    values, labels = wrist.singularity_functions(arm, Q)
+    change = np.sign(values[row]) * np.sign(values[row - 1]) < 0
+    crossed = np.flatnonzero(np.any(change, axis=-1))
+    if crossed.size:
+        c = crossed[0]
+        which = int(np.argmax(change[c]))
+        a, b = values[row[c] - 1, which], values[row[c], which]
+        events.append((int(ks[c]), 3, ("cross", int(ks[c]), (labels[which], a / (a - b)))))
+    return events
+
+
+def _one_slot(arm, t, pose, q0, tol):
+    """:func:`follow`'s path, from the closed form of the followed slot alone — or None where
+    this cannot prove that it is the path :func:`follow` takes on all candidates.
+
+    The slot ``2 k + w`` of ``q0`` is followed (position root k, wrist root w). Its wrist
+    partner ``2 k + 1 − w`` is computed too (the same position root, both wrist roots), so its
+    distance is exact; the six solutions of the other position roots are at least as far as
+    their ``(q1, q2, q3)`` alone (the distance is a maximum over pairs). With ``B_k`` the
+    smallest of these lower bounds at instant k and ``δ_k`` the path's step from k − 1:
+
+    * ``B_k ≥ branch_meet``: no other solution meets the path (no "meet" event);
+    * ``B_k > 2 δ_k``: every other solution at k is farther from the path at k − 1 than the
+      path at k (triangle inequality), so the nearest-slot match keeps the slot;
+
+    and the path's jump and crossing checks are :func:`_path_events`'. When all hold at every
+    instant, :func:`follow` on all eight candidates would find no event and keep the slot: the
+    same path, to the last bit (the same arithmetic on the same numbers), at a quarter of the
+    closed form's cost. Otherwise None, and :func:`follow` decides (and explains).
+    """
+    q123, degenerate = wrist.position_solutions(arm, wrist.wrist_centre(arm, pose))
+    if np.any(degenerate) or len(t) < 2:
+        return None
+    R = pose[:, :3, :3]
+    first = wrist.assemble(arm, q123[:1], wrist.orientation_solutions(arm, q123[:1], R[:1]))[0]
+    gaps = _wrapped_distance(first, q0, in_range=False)
+    gaps = np.where(np.isfinite(gaps), gaps, np.inf)
+    s0 = int(np.argmin(gaps))
+    if not gaps[s0] < 1e-6:
+        return None
+    k0, w0 = divmod(s0, 2)
+    own = q123[:, k0:k0 + 1]
+    both = wrist.assemble(arm, own, wrist.orientation_solutions(arm, own, R))    # (N, 2, 6)
+    Q, partner = both[:, w0], both[:, 1 - w0]
+    if not np.all(np.isfinite(Q)):
+        return None
+    # the nearest other solution: lower bounds (NaN, no solution, counts as infinitely far)
+    others = _wrapped_distance(np.delete(q123, k0, axis=1), own, in_range=False)   # (N, 3)
+    others = np.where(np.isnan(others), np.inf, others).min(axis=-1)
+    partner = _wrapped_distance(partner, Q)
+    bound = np.minimum(others, np.where(np.isnan(partner), np.inf, partner))[1:]
+    step = _wrapped_distance(Q[1:], Q[:-1])
+    if not (np.all(bound >= tol.branch_meet) and np.all(bound > 2 * step + SLOT_MARGIN)):
+        return None
+    ks = np.arange(1, len(t))
+    if _path_events(arm, t, Q, ks, ks, tol):
+        return None
+    return Q
 
 
 def _refine(arm, motion, t, cand, slots, k, tol):

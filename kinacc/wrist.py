@@ -532,16 +532,28 @@ def candidates(arm: WristArm, pose):
     where a root is not real), and the degenerate-pose mask (N,). Slot ``2 k + w``: position
     root k, wrist root w."""
     pose = np.asarray(pose, dtype=float)
-    R = pose[:, :3, :3]
-    W = np.einsum("nij,j->ni", R, arm.w_end) + pose[:, :3, 3]
-    q123, degenerate = position_solutions(arm, W)
-    q456 = orientation_solutions(arm, q123, R)
-    N = pose.shape[0]
-    chain = np.concatenate([np.broadcast_to(q123[:, :, None], (N, 4, 2, 3)), q456], -1)
-    q = np.empty((N, MAX_SOLUTIONS, 6))
-    q[..., list(arm.order)] = chain.reshape(N, MAX_SOLUTIONS, 6)
+    q123, degenerate = position_solutions(arm, wrist_centre(arm, pose))
+    return assemble(arm, q123, orientation_solutions(arm, q123, pose[:, :3, :3])), degenerate
+
+
+def wrist_centre(arm: WristArm, pose):
+    """``W = T* · tool⁻¹ · w_6`` of poses (N, 4, 4), shape (N, 3)."""
+    return np.einsum("nij,j->ni", pose[:, :3, :3], arm.w_end) + pose[:, :3, 3]
+
+
+def assemble(arm: WristArm, q123, q456):
+    """Whole solutions from position roots (N, K, 3) and their wrist roots (N, K, 2, 3):
+    shape (N, 2K, 6) in file order, angles in (−π, π], a row all NaN where any part is."""
+    N, K = q123.shape[:2]
+    chain = np.concatenate([np.broadcast_to(q123[:, :, None], (N, K, 2, 3)), q456], -1)
+    chain = chain.reshape(N, 2 * K, 6)
+    if arm.order == tuple(range(6)):
+        q = chain
+    else:
+        q = np.empty_like(chain)
+        q[..., list(arm.order)] = chain
     q[~np.all(np.isfinite(q), axis=-1)] = np.nan        # a slot is a whole solution or none
-    return wrap_angles(q), degenerate
+    return wrap_angles(q)
 
 
 def _chain(arm: WristArm, q, frames: bool = False):

@@ -19,6 +19,7 @@ from kinacc.analysis import analyse, problem_for
 from kinacc.branch import enumerate_solutions
 from kinacc.catalog import linkage_dir
 from kinacc.cli import main
+from kinacc.errors import AnalysisError
 from kinacc.kinematics import walk_transform
 from kinacc.loader import load
 from kinacc.motion import Branch
@@ -326,3 +327,45 @@ def test_general_routes_follow_like_newton(tmp_path, route, seed, followed):
         assert np.max(wrapped(closed, follow(problem, motion, prescribed, solution.q))) < 1e-9
         agreed += 1
     assert agreed == followed
+
+
+# --- the one-slot shortcut of the tracking ----------------------------------------------------
+@pytest.mark.parametrize("which", ["fanuc", "puma"])
+def test_one_slot_path_is_the_all_candidates_path_to_the_last_bit(request, which, monkeypatch):
+    """Every branch, whole motion: the shortcut (followed slot and its wrist partner only)
+    against the matching over all eight candidates — the same arithmetic, so bit for bit."""
+    from kinacc import tracking
+
+    linkage, motion = request.getfixturevalue(which)
+    problem = problem_for(linkage, motion)
+    arm = wrist.detect(problem)
+    times = np.linspace(motion.grid.start, motion.grid.stop, 401)
+    pose = prescribe(problem, motion, times).pose
+    solutions = enumerate_solutions(problem, prescribe(problem, motion, times[:1])).items
+    taken = 0
+    for solution in solutions:
+        fast = tracking._one_slot(arm, times, pose, solution.q, tracking.DEFAULT)
+        monkeypatch.setattr(tracking, "_one_slot", lambda *args: None)
+        full, switches = tracking.follow(arm, motion, times, pose, solution.q)
+        monkeypatch.undo()
+        if fast is not None:
+            taken += 1
+            np.testing.assert_array_equal(tracking._finish(arm, times, fast, pose, solution.q), full)
+            assert switches == []
+    assert taken == len(solutions)      # no branch of these motions comes near another
+
+
+def test_one_slot_declines_where_a_branch_meets_another(tmp_path):
+    """A motion through θ5 = 0 (the wrist roots meet): the shortcut cannot prove the path and
+    leaves the decision to the matching over all candidates, which stops there."""
+    from kinacc import tracking
+
+    linkage, motion = load(write(tmp_path, THROUGH_WRIST))
+    problem = problem_for(linkage, motion)
+    arm = wrist.detect(problem)
+    times = np.linspace(motion.grid.start, motion.grid.stop, 201)
+    prescribed = prescribe(problem, motion, times)
+    q0 = tracking.start(problem, prescribed, motion.branch)
+    assert tracking._one_slot(arm, times, prescribed.pose, q0, tracking.DEFAULT) is None
+    with pytest.raises(AnalysisError, match="two solutions meet"):   # at t = 0.5, a sample
+        tracking.follow(arm, motion, times, prescribed.pose, q0)
