@@ -204,6 +204,21 @@ def analyse(linkage: Linkage, motion: Motion, at=None, intervals: int | None = N
                                       allow_branch_switch=allow_branch_switch))
 
 
+class Pieces:
+    """The consecutive Results of :func:`analyse_chunks` (an iterator) and how many samples
+    they hold in all (``samples``), so that they can be joined as they come."""
+
+    def __init__(self, pieces, samples: int):
+        self._pieces = iter(pieces)
+        self.samples = samples
+
+    def __iter__(self):
+        return self
+
+    def __next__(self) -> "Result":
+        return next(self._pieces)
+
+
 def analyse_chunks(linkage: Linkage, motion: Motion, at=None, intervals: int | None = None,
                    branch: Branch | None = None, tol: Tolerances = DEFAULT,
                    chunk: int | None = None, progress=None, allow_branch_switch: bool = False):
@@ -216,7 +231,8 @@ def analyse_chunks(linkage: Linkage, motion: Motion, at=None, intervals: int | N
 
     Returns
     -------
-    iterator of Result
+    Pieces
+        An iterator of Result.
     """
     chunk = chunk or CHUNK
     problem = problem_for(linkage, motion)
@@ -229,7 +245,7 @@ def analyse_chunks(linkage: Linkage, motion: Motion, at=None, intervals: int | N
             result = rates(problem, motion, report_t[i:i + chunk], report_q[i:i + chunk], tol)
         return replace(finite(result), branch_switches=switches)
 
-    return (piece(i) for i in range(0, len(report_t), chunk))
+    return Pieces((piece(i) for i in range(0, len(report_t), chunk)), len(report_t))
 
 
 def finite(result: Result) -> Result:
@@ -321,18 +337,40 @@ def _follow_in_chunks(problem, motion, times, branch, tol, chunk, progress=None)
     return Q
 
 
+#: The arrays a Result stores (the rest is derived from them).
+STORED = ("t", "q", "qd", "qdd", "screws", "adams")
+
+
 def concatenate(results) -> Result:
-    """One :class:`Result` from consecutive pieces (:func:`analyse_chunks`)."""
-    results = list(results)
-    if len(results) == 1:
-        return results[0]
-    first = results[0]
+    """One :class:`Result` from consecutive pieces (:func:`analyse_chunks`).
 
-    def join(name):
-        return np.concatenate([getattr(r, name) for r in results])
+    With :class:`Pieces`, whose total is known, each piece is copied into the joined arrays
+    as it comes and then dropped: the next piece reuses its memory, where holding every piece
+    until the end made each one fresh memory (several times slower at 100,000 samples).
+    """
+    results = iter(results)
+    first = next(results)
+    total = getattr(results, "samples", None)
+    if total == len(first.t):
+        return first
+    if total is None:
+        pieces = [first, *results]
+        if len(pieces) == 1:
+            return first
+        joined = {name: np.concatenate([getattr(r, name) for r in pieces]) for name in STORED}
+    else:
+        joined = {name: np.empty((total,) + getattr(first, name).shape[1:]) for name in STORED}
+        done = 0
+        for piece in _chain(first, results):
+            for name in STORED:
+                joined[name][done:done + len(piece.t)] = getattr(piece, name)
+            done += len(piece.t)
+    return Result(first.problem, first.motion, branch_switches=first.branch_switches, **joined)
 
-    return Result(first.problem, first.motion, join("t"), join("q"), join("qd"), join("qdd"),
-                  join("screws"), join("adams"), first.branch_switches)
+
+def _chain(first, rest):
+    yield first
+    yield from rest
 
 
 def _continue_to(problem, motion, grid_t, Q, at, tol):
