@@ -92,13 +92,16 @@ class Problem:
         n = len(self.linkage.pairs)
         columns = np.swapaxes(screws, -1, -2)  # (N, 6, n)
         blocks = [columns * c.signs(n) for c in self.constraints]
+        if len(blocks) == 1:
+            return blocks[0]
         return np.concatenate(blocks, axis=-2) if blocks else np.zeros(screws.shape[:-2] + (0, n))
 
     def weighted_unknown(self, J) -> np.ndarray:
         """``J_u`` with rows and columns weighted (:meth:`row_weights`, :meth:`column_weights`),
         shape (N, 6m, n_u): the matrix whose condition is judged."""
         u = list(self.unknown)
-        return J[:, :, u] * self.row_weights()[None, :, None] * self.column_weights()[u][None, None, :]
+        weights = self.row_weights()[:, None] * self.column_weights()[u][None, :]
+        return (J if len(u) == J.shape[-1] else J[:, :, u]) * weights
 
     def conditions(self, screws) -> np.ndarray:
         """cond₂ of the weighted ``J_u`` at configurations with pair screws ``screws``

@@ -135,23 +135,22 @@ def pair_screws(linkage: Linkage, frames):
     -------
     screws : ndarray, shape (N, n, 6)
     """
-    if isinstance(frames, list):
-        s = np.stack([frame[:, :3, 2] for frame in frames], axis=1)
-        p = np.stack([frame[:, :3, 3] for frame in frames], axis=1)
-    else:
-        s, p = frames[..., :3, 2], frames[..., :3, 3]
-    screws = np.empty(s.shape[:-1] + (6,))
-    screws[..., :3] = s
-    m = screws[..., 3:]                                     # p × s, written in place
-    m[..., 0] = p[..., 1] * s[..., 2] - p[..., 2] * s[..., 1]
-    m[..., 1] = p[..., 2] * s[..., 0] - p[..., 0] * s[..., 2]
-    m[..., 2] = p[..., 0] * s[..., 1] - p[..., 1] * s[..., 0]
-    for j, pair in enumerate(linkage.pairs):
+    if not isinstance(frames, list):
+        frames = [frames[:, j] for j in range(frames.shape[1])]
+    screws = np.empty((frames[0].shape[0], len(frames), 6))
+    for j, (pair, frame) in enumerate(zip(linkage.pairs, frames)):
+        s, p = frame[:, :3, 2], frame[:, :3, 3]
         if pair.kind == "P":
-            screws[..., j, :3] = 0.0
-            screws[..., j, 3:] = s[..., j, :]
-        elif pair.kind == "H" and pair.pitch:
-            screws[..., j, 3:] += pair.pitch * s[..., j, :]
+            screws[:, j, :3] = 0.0
+            screws[:, j, 3:] = s
+            continue
+        screws[:, j, :3] = s
+        m = screws[:, j, 3:]                                # p × s (+ h s), written in place
+        m[:, 0] = p[:, 1] * s[:, 2] - p[:, 2] * s[:, 1]
+        m[:, 1] = p[:, 2] * s[:, 0] - p[:, 0] * s[:, 2]
+        m[:, 2] = p[:, 0] * s[:, 1] - p[:, 1] * s[:, 0]
+        if pair.kind == "H" and pair.pitch:
+            m += pair.pitch * s
     return screws
 
 
