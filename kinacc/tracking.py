@@ -214,9 +214,9 @@ def follow(arm, motion, t, pose, q0, tol: Tolerances = DEFAULT, allow_switch: bo
         Unwrapped, continuous from ``q0``.
     switches : list of BranchSwitch
     """
-    Q = _one_slot(arm, t, pose, q0, tol)
-    if Q is not None:
-        return _finish(arm, t, Q, pose, q0), []
+    shortcut = _one_slot(arm, t, pose, q0, tol)
+    if shortcut is not None:
+        return _finish(arm, t, shortcut[0], pose, q0, shortcut[1]), []
     cand, degenerate = wrist.candidates(arm, pose)
     if np.any(degenerate):
         k = int(np.argmax(degenerate))
@@ -280,9 +280,9 @@ def follow(arm, motion, t, pose, q0, tol: Tolerances = DEFAULT, allow_switch: bo
     return _finish(arm, t, cand[np.arange(N), slots], pose, q0), switches
 
 
-def _finish(arm, t, Q, pose, q0):
+def _finish(arm, t, Q, pose, q0, chain=None):
     """The followed solutions verified (:func:`_verify`) and unwrapped, continuous from ``q0``."""
-    Q = np.unwrap(_verify(arm, t, Q, pose), axis=0)
+    Q = np.unwrap(_verify(arm, t, Q, pose, chain), axis=0)
     Q += 2 * math.pi * np.round((q0 - Q[0]) / (2 * math.pi))
     return Q
 
@@ -377,9 +377,10 @@ def _first_event(arm, t, cand, slots, scan_from, tol, refined=frozenset()):
     return min(events, key=lambda e: (e[0], e[1]))[2]
 
 
-def _path_events(arm, t, Q, ks, row, tol, refined=frozenset()):
+def _path_events(arm, t, Q, ks, row, tol, refined=frozenset(), chain=None):
     """The jump and crossing events of the path ``Q`` (rows: instants ``ks − row`` onwards)
-    at instants ``ks`` (``Q[row]`` is the path there), as ``(k, priority, event)`` tuples."""
+    at instants ``ks`` (``Q[row]`` is the path there), as ``(k, priority, event)`` tuples;
+    ``chain``: the forward kinematics of ``Q`` if already computed."""
     events = []
     # jump from the extrapolated path
     prev = Q[row - 1]
@@ -396,7 +397,7 @@ def _path_events(arm, t, Q, ks, row, tol, refined=frozenset()):
     if bad.size:
         events.append((int(ks[bad[0]]), 2, ("jump", int(ks[bad[0]]), float(jump[bad[0]]))))
     # crossing of a singular surface: a singularity function changes sign
-    values, labels = wrist.singularity_functions(arm, Q)
+    values, labels = wrist.singularity_functions(arm, Q, chain)
     change = np.sign(values[row]) * np.sign(values[row - 1]) < 0
     crossed = np.flatnonzero(np.any(change, axis=-1))
     if crossed.size:
@@ -425,6 +426,11 @@ def _one_slot(arm, t, pose, q0, tol):
     instant, :func:`follow` on all eight candidates would find no event and keep the slot: the
     same path, to the last bit (the same arithmetic on the same numbers), at a quarter of the
     closed form's cost. Otherwise None, and :func:`follow` decides (and explains).
+
+    Returns
+    -------
+    (Q, chain) or None
+        The path (N, 6), and its forward kinematics (``wrist._chain``) for the pose check.
     """
     q123, degenerate = wrist.position_solutions(arm, wrist.wrist_centre(arm, pose))
     if np.any(degenerate) or len(t) < 2:
@@ -451,9 +457,10 @@ def _one_slot(arm, t, pose, q0, tol):
     if not (np.all(bound >= tol.branch_meet) and np.all(bound > 2 * step + SLOT_MARGIN)):
         return None
     ks = np.arange(1, len(t))
-    if _path_events(arm, t, Q, ks, ks, tol):
+    chain = wrist._chain(arm, Q, frames=True)
+    if _path_events(arm, t, Q, ks, ks, tol, chain=chain):
         return None
-    return Q
+    return Q, chain
 
 
 def _refine(arm, motion, t, cand, slots, k, tol):
@@ -487,9 +494,9 @@ def _refine(arm, motion, t, cand, slots, k, tol):
     return None
 
 
-def _verify(arm, t, Q, pose):
+def _verify(arm, t, Q, pose, chain=None):
     """Check (and polish) the followed solutions; each must reproduce its pose."""
-    position, rotation = wrist.pose_errors(arm, Q, pose)
+    position, rotation = wrist.pose_errors(arm, Q, pose, chain)
     bad = np.flatnonzero(~((position <= wrist.POSE_TOLERANCE) & (rotation <= wrist.POSE_TOLERANCE)))
     if bad.size:
         fixed, ok = _polish_rows(arm, Q[bad], pose[bad])

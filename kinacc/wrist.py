@@ -590,13 +590,15 @@ def forward(arm: WristArm, q):
     return np.stack([np.stack(R[i] + [p[i]], -1) for i in range(3)], -2)
 
 
-def pose_errors(arm: WristArm, q, pose):
+def pose_errors(arm: WristArm, q, pose, chain=None):
     """Position error (file length unit) and rotation error (rad) of configurations.
 
     Parameters
     ----------
     q : ndarray, shape (M, 6)
     pose : ndarray, shape (M, 4, 4)
+    chain : tuple, optional
+        ``_chain(arm, q, frames=True)`` if already computed.
 
     Returns
     -------
@@ -604,7 +606,7 @@ def pose_errors(arm: WristArm, q, pose):
         ``|p(q) − p*|`` and the rotation angle of ``R*ᵀ R(q)``, from
         ``‖R − R*‖_F = 2√2 sin(θ/2)`` (exact for 0 ≤ θ ≤ π).
     """
-    R, p = _chain(arm, q)
+    R, p = _chain(arm, q)[:2] if chain is None else chain[:2]
     position = np.sqrt(sum((p[i] - pose[:, i, 3]) ** 2 for i in range(3)))
     chord = np.sqrt(sum((R[i][j] - pose[:, i, j]) ** 2 for i in range(3) for j in range(3)))
     rotation = 2.0 * np.arcsin(np.minimum(chord / (2.0 * math.sqrt(2.0)), 1.0))
@@ -676,7 +678,7 @@ ELBOW = ("up", "down")
 WRIST = ("no-flip", "flip")
 
 
-def _raw_signs(arm: WristArm, q):
+def _raw_signs(arm: WristArm, q, chain=None):
     """Signed singularity functions, each changing sign only where two branches meet.
 
     For the named kind (axes 2 ∥ 3), columns ``(shoulder, elbow, wrist, elbow reference)``:
@@ -698,7 +700,7 @@ def _raw_signs(arm: WristArm, q):
     -------
     signs : ndarray, shape (M, 4) or (M, 2)
     """
-    z, o, W = _axes(arm, q)
+    z, o, W = _axes(arm, q, chain)
     wrist = _triple(z[:, 4], z[:, 3], z[:, 5])
     if arm.named:
         shoulder = _triple(W - o[:, 0], z[:, 0], z[:, 1]) * arm.front_reference
@@ -716,20 +718,20 @@ def _triple(a, b, c):
             + a[:, 2] * (b[:, 0] * c[:, 1] - b[:, 1] * c[:, 0]))
 
 
-def _axes(arm: WristArm, q):
+def _axes(arm: WristArm, q, chain=None):
     """Axis directions ``z`` and points ``o`` of the pairs in chain order, (M, 6, 3) each, and
     the wrist centre (M, 3), ground frame (from :func:`_chain`)."""
-    _, _, axes = _chain(arm, q, frames=True)
+    _, _, axes = _chain(arm, q, frames=True) if chain is None else chain
     z = np.stack([np.stack(zk, -1) for zk, _ in axes], 1)
     o = np.stack([np.stack(ok, -1) for _, ok in axes], 1)
     W = o[:, 3] + arm.w4[2] * z[:, 3]          # on axis 4: w4 = (0, 0, d) in pair 4's frame
     return z, o, W
 
 
-def singularity_functions(arm: WristArm, q):
+def singularity_functions(arm: WristArm, q, chain=None):
     """The functions whose sign changes mark a crossing between branches, shape (M, k), and
     their names (:func:`_raw_signs`, without the naming reference)."""
-    raw = _raw_signs(arm, q)
+    raw = _raw_signs(arm, q, chain)
     if arm.named:
         return raw[:, :3], ("shoulder", "elbow", "wrist")
     return raw, ("arm", "wrist")

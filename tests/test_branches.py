@@ -350,7 +350,9 @@ def test_one_slot_path_is_the_all_candidates_path_to_the_last_bit(request, which
         monkeypatch.undo()
         if fast is not None:
             taken += 1
-            np.testing.assert_array_equal(tracking._finish(arm, times, fast, pose, solution.q), full)
+            path, chain = fast
+            np.testing.assert_array_equal(tracking._finish(arm, times, path, pose, solution.q, chain),
+                                          full)
             assert switches == []
     assert taken == len(solutions)      # no branch of these motions comes near another
 
