@@ -406,17 +406,19 @@ def rates(problem: Problem, motion: Motion, t, Q, tol: Tolerances = DEFAULT) -> 
     J = problem.jacobian(screws)
     known, unknown = list(problem.known), list(problem.unknown)
 
+    def driven_terms(rates):     # J_in ω_in (or J_in α_in), moved to the right-hand side
+        return np.einsum("nij,nj->ni", J[:, :, known], rates) if known else 0.0
+
     qd = np.zeros_like(Q)
     qd[:, known] = prescribed.qd
-    rhs = prescribed.V - np.einsum("nij,nj->ni", J[:, :, known], prescribed.qd)
+    rhs = prescribed.V - driven_terms(prescribed.qd)
     system = RateSystem(problem, J, tol)
     velocity = system.solve(rhs, what="velocity", times=t)
     qd[:, unknown] = velocity.x
 
     qdd = np.zeros_like(Q)
     qdd[:, known] = prescribed.qdd
-    rhs = (prescribed.A - problem.lie_screws(screws, qd)
-           - np.einsum("nij,nj->ni", J[:, :, known], prescribed.qdd))
+    rhs = prescribed.A - problem.lie_screws(screws, qd) - driven_terms(prescribed.qdd)
     acceleration = system.solve(rhs, what="acceleration", times=t)
     qdd[:, unknown] = acceleration.x
 
