@@ -45,6 +45,7 @@ from .motion import Branch, Motion
 from .position import prescribe
 from .tolerances import DEFAULT, Tolerances
 
+TWO_PI = 2 * math.pi
 DEAD = wrist.MAX_SOLUTIONS  # the absorbing "no solution" slot of the transition maps
 #: Slot changes followed one at a time before the prefix scan of all slots takes over.
 LINEAR_CHANGES = 16
@@ -104,8 +105,8 @@ def _wrapped_distance(a, b, in_range=True):
     (the fast path, a few passes over the arrays); NaN stays NaN.
     """
     d = np.abs(np.asarray(a, dtype=float) - b)
-    if not in_range:
-        d = np.remainder(d, 2 * math.pi)
+    if not in_range:   # d mod 2π, d ≥ 0 (np.remainder's general rule costs ~4× this)
+        d -= TWO_PI * np.floor(d * (1.0 / TWO_PI))
     np.minimum(d, 2 * math.pi - d, out=d)
     largest = d[..., 0].copy()
     for j in range(1, d.shape[-1]):
