@@ -24,7 +24,7 @@ import numpy as np
 from .adams import adams_style, perpendicular_difference
 from .equations import Problem, RateSystem
 from .errors import AnalysisError, InputError
-from .kinematics import pair_screws, walk
+from .kinematics import screws_at
 from .model import Linkage
 from .motion import Branch, Motion, TimeGrid
 from .position import advance, closure_residual, follow, prescribe, rates_at, solve_start
@@ -401,8 +401,7 @@ def rates(problem: Problem, motion: Motion, t, Q, tol: Tolerances = DEFAULT) -> 
     prescribed = prescribe(problem, motion, t)
     Q = np.array(Q, dtype=float)
     Q[:, list(problem.known)] = prescribed.q
-    _, frames = walk(linkage, Q)
-    screws = pair_screws(linkage, frames)
+    screws = screws_at(linkage, Q)
     J = problem.jacobian(screws)
     known, unknown = list(problem.known), list(problem.unknown)
 

@@ -161,3 +161,100 @@ def walk_transform(linkage: Linkage, steps, q):
     for step in steps:
         T = T @ step_transform(linkage, step, q)
     return T
+
+
+# --- structure of arrays ---------------------------------------------------------------------
+# A pose as its twelve entries R[i][j], p[i], each an array over the samples or a Python float
+# where it is still constant (the fixed link's identity, a chain's first constant factors).
+# Right-multiplying by a constant transform is then a few multiply-adds per entry, with the
+# terms whose coefficient is 0 skipped — several times faster in numpy than stacked 4 × 4
+# products, which move whole matrices through memory for every factor.
+_IDENTITY = ([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]], [0.0, 0.0, 0.0])
+
+
+def _sum_of(terms, start=0.0):
+    """``start + Σ coef · x`` over ``terms`` (coef, x), skipping coef = 0 and not multiplying
+    by ±1."""
+    out = start
+    for coef, x in terms:
+        if coef == 0.0:
+            continue
+        term = x if coef == 1.0 else (-x if coef == -1.0 else coef * x)
+        out = term if isinstance(out, float) and out == 0.0 else out + term
+    return out
+
+
+def _times_constant(pose, C):
+    """``pose · C`` for a constant transform ``C`` (4, 4)."""
+    R, p = pose
+    rows = [[_sum_of([(C[0, j], r[0]), (C[1, j], r[1]), (C[2, j], r[2])]) for j in range(4)]
+            for r in R]
+    return [row[:3] for row in rows], [rows[i][3] + p[i] for i in range(3)]
+
+
+def _times_z(pose, kind, q, pitch):
+    """``pose · Z(q)`` (:func:`kinacc.transform.screw_motion_z`): a rotation about z mixes the
+    first two columns, a translation d along z adds ``d`` times the third to the origin."""
+    R, p = pose
+    if kind != "P":
+        c, s = np.cos(q), np.sin(q)
+        R = [[r[0] * c + r[1] * s, r[1] * c - r[0] * s, r[2]] for r in R]
+    d = q if kind == "P" else (pitch * q if kind == "H" and pitch else None)
+    if d is not None:
+        p = [p[i] + d * R[i][2] for i in range(3)]
+    return R, p
+
+
+def screws_at(linkage: Linkage, q):
+    """The pair screws at configurations ``q`` — :func:`pair_screws` of :func:`configuration`'s
+    frames — from one walk of the spanning tree with poses as structures of arrays.
+
+    A tree step parent → child passes through the pair's axis frame
+    ``F = ground2parent · before · Z(q)`` to ``ground2child = F · after``; a reversed step finds
+    ``F = ground2child · after⁻¹`` and goes on to ``ground2parent = F · Z(−q) · before⁻¹``
+    (``Z(q)⁻¹ = Z(−q)``: rotation and translation about one axis commute); a chord's frame is
+    formed from its parent's pose. The screw is ``(s ; p × s)``, ``(0 ; s)`` or
+    ``(s ; h s + p × s)`` with ``s`` the frame's z axis and ``p`` its origin (``theory.md``).
+
+    Parameters
+    ----------
+    q : ndarray, shape (N, n)
+
+    Returns
+    -------
+    screws : ndarray, shape (N, n, 6)
+    """
+    q = np.asarray(q, dtype=float)
+    N, n = q.shape
+    poses = {linkage.fixed: _IDENTITY}
+    frames = [None] * n
+    for step in linkage.tree_steps:
+        pair = linkage.pairs[step.pair]
+        x = q[:, step.pair]
+        if step.sign > 0:
+            frame = _times_z(_times_constant(poses[pair.parent], pair.before), pair.kind, x, pair.pitch)
+            frames[step.pair] = frame
+            poses[pair.child] = frame if pair.after_is_identity else _times_constant(frame, pair.after)
+        else:
+            frame = _times_constant(poses[pair.child], invert(pair.after))
+            frames[step.pair] = frame
+            poses[pair.parent] = _times_constant(_times_z(frame, pair.kind, -x, pair.pitch),
+                                                 invert(pair.before))
+    for j, frame in enumerate(frames):
+        if frame is None:
+            pair = linkage.pairs[j]
+            frames[j] = _times_z(_times_constant(poses[pair.parent], pair.before), pair.kind,
+                                 q[:, j], pair.pitch)
+    screws = np.empty((N, n, 6))
+    for j, (pair, (R, p)) in enumerate(zip(linkage.pairs, frames)):
+        s = [R[0][2], R[1][2], R[2][2]]
+        if pair.kind == "P":
+            screws[:, j, :3] = 0.0
+            for i in range(3):
+                screws[:, j, 3 + i] = s[i]
+            continue
+        m = [p[1] * s[2] - p[2] * s[1], p[2] * s[0] - p[0] * s[2], p[0] * s[1] - p[1] * s[0]]
+        for i in range(3):
+            screws[:, j, i] = s[i]
+            screws[:, j, 3 + i] = m[i] + pair.pitch * s[i] if pair.kind == "H" and pair.pitch else m[i]
+    return screws

@@ -35,3 +35,51 @@ def test_lie_screw_of_parallel_revolutes_has_no_angular_part():
     r[..., 2] = rng.normal(size=(10, 4))
     r[..., 3:5] = rng.normal(size=(10, 4, 2))
     assert np.all(lie_screw(r)[:, :3] == 0.0)
+
+
+def test_screws_from_the_structure_of_arrays_walk_are_the_matrix_walks():
+    """kinematics.screws_at (poses as component arrays) against pair_screws of configuration's
+    4 × 4 frames, at random configurations of every shipped linkage: serial arms, loops with
+    reversed tree steps and chords, a prismatic pair. The same products in another order:
+    1e-13 (of 1 and of the length scale) is ~100 ulps."""
+    from kinacc.catalog import resolve
+    from kinacc.kinematics import configuration, pair_screws, screws_at
+    from kinacc.loader import load
+
+    rng = np.random.default_rng(4)
+    for name in ("fanuc", "puma560", "planar-four-bar", "spherical-four-bar", "slider-crank",
+                 "six-bar", "bennett"):
+        linkage, _ = load(resolve(name))
+        q = rng.uniform(-3, 3, size=(40, len(linkage.pairs)))
+        expected = pair_screws(linkage, configuration(linkage, q)[1])
+        scale = np.array([1.0] * 3 + [max(1.0, linkage.length_scale)] * 3)
+        np.testing.assert_allclose(screws_at(linkage, q) / scale, expected / scale, rtol=0,
+                                   atol=1e-13, err_msg=name)
+
+
+def test_helical_screw_from_the_walk(tmp_path):
+    """An H pair of pitch h: (s ; h s + p × s), and its slide h q along the axis moves the
+    pairs after it — against the matrix walk."""
+    from kinacc.kinematics import configuration, pair_screws, screws_at
+    from kinacc.loader import load
+    from tests.conftest import write
+
+    path = write(tmp_path, """
+name: helical
+units: {length: mm, angle: rad}
+dh:
+  convention: distal
+  columns: [i, type, theta, d, a, alpha, pitch]
+  rows:
+    - [1, H, theta1, 40, 25, 0.7, 2.5]
+    - [2, R, theta2, 10, 30, -1.1, ~]
+    - [3, P, 0.3, d3, 5, 0.4, ~]
+motion:
+  time: {start: 0, stop: 1, intervals: 4}
+  inputs: {0-1: t, 1-2: t, 2-3: t}
+""")
+    linkage, _ = load(path)
+    assert [(p.kind, p.pitch) for p in linkage.pairs] == [("H", 2.5), ("R", 0.0), ("P", 0.0)]
+    q = np.random.default_rng(5).uniform(-2, 2, size=(20, 3))
+    np.testing.assert_allclose(screws_at(linkage, q), pair_screws(linkage, configuration(linkage, q)[1]),
+                               rtol=0, atol=1e-12)
