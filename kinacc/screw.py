@@ -129,7 +129,8 @@ def lie_screw(rate_screws):
     L : ndarray, shape (..., 6)
     """
     r = np.asarray(rate_screws, dtype=float)
-    before = np.cumsum(r, axis=-2) - r                       # B_k = Σ_{i<k} r_i
+    n = r.shape[-2]
+    before = np.tril(np.ones((n, n)), -1) @ r                # B_k = Σ_{i<k} r_i
     M = np.swapaxes(before, -1, -2) @ r                      # M[b, c] = Σ_k B_kb r_kc
     angular = M[..., :3, :3]
     dual = M[..., :3, 3:] - np.swapaxes(M[..., 3:, :3], -1, -2)
