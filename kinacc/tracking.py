@@ -450,7 +450,8 @@ def _one_slot(arm, t, pose, q0, tol):
     if not np.all(np.isfinite(Q)):
         return None
     # the nearest other solution: lower bounds (NaN, no solution, counts as infinitely far)
-    others = _wrapped_distance(np.delete(q123, k0, axis=1), own, in_range=False)   # (N, 3)
+    others = _wrapped_distance(q123, own, in_range=False)                         # (N, 4)
+    others[:, k0] = np.inf
     others = np.where(np.isnan(others), np.inf, others).min(axis=-1)
     partner = _wrapped_distance(partner, Q)
     bound = np.minimum(others, np.where(np.isnan(partner), np.inf, partner))[1:]
