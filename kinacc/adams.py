@@ -18,7 +18,7 @@ import numpy as np
 from .screw import cross
 
 
-def adams_style(alpha, omega, axis, omega_parent):
+def adams_style(alpha, omega, axis, omega_parent, rate_axis=None):
     """Adams-style joint angular acceleration vector ``α# = α s + Ω_i × (ω s)``.
 
     Precondition: ``axis`` is the angular part of the pair's unit screw in the ground frame
@@ -30,13 +30,15 @@ def adams_style(alpha, omega, axis, omega_parent):
         Relative joint acceleration and rate.
     axis : array-like, shape (..., 3)
     omega_parent : array-like, shape (..., 3)
+    rate_axis : array-like, shape (..., 3), optional
+        ``ω s`` if already computed.
 
     Returns
     -------
     alpha_sharp : ndarray, shape (..., 3)
     """
     axis = np.asarray(axis, dtype=float)
-    rate = np.asarray(omega, dtype=float)[..., None] * axis
+    rate = np.asarray(omega, dtype=float)[..., None] * axis if rate_axis is None else rate_axis
     return np.asarray(alpha, dtype=float)[..., None] * axis + cross(omega_parent, rate)
 
 

@@ -421,19 +421,25 @@ def rates(problem: Problem, motion: Motion, t, Q, tol: Tolerances = DEFAULT) -> 
     acceleration = system.solve(rhs, what="acceleration", times=t)
     qdd[:, unknown] = acceleration.x
 
-    sharp = adams_style(qdd, qd, screws[..., :3], parent_angular_velocities(linkage, screws, qd))
+    angular = screws[..., :3]
+    rate_axes = qd[..., None] * angular                              # ω s of every pair
+    sharp = adams_style(qdd, qd, angular, parent_paths(linkage) @ rate_axes, rate_axes)
     return Result(problem, motion, t, Q, qd, qdd, screws, sharp)
 
 
-def parent_angular_velocities(linkage: Linkage, screws, qd):
-    """``Ω_i`` of every pair's parent link along the tree (the angular part of
-    ``V_end = V_start + σ ω $``), shape (N, n, 3) — all that ``α#`` needs of the link states."""
-    omega = {linkage.fixed: np.zeros(screws.shape[:1] + (3,))}
+def parent_paths(linkage: Linkage) -> np.ndarray:
+    """``P[j, i] = σ`` if the tree path from the fixed link to the parent link of pair j
+    crosses pair i (in the sense σ), else 0; shape (n, n). With it the parent links' angular
+    velocities are one product, ``Ω_parent = P (ω s)`` — the angular part of
+    ``V_end = V_start + σ ω $`` summed along the tree — all that ``α#`` needs of the links."""
+    n = len(linkage.pairs)
+    path = {linkage.fixed: np.zeros(n)}
     for step in linkage.tree_steps:
         pair = linkage.pairs[step.pair]
         start, end = (pair.parent, pair.child) if step.sign > 0 else (pair.child, pair.parent)
-        omega[end] = omega[start] + step.sign * qd[:, step.pair, None] * screws[:, step.pair, :3]
-    return np.stack([omega[pair.parent] for pair in linkage.pairs], axis=1)
+        path[end] = path[start].copy()
+        path[end][step.pair] += step.sign
+    return np.array([path[pair.parent] for pair in linkage.pairs])
 
 
 def link_states(linkage: Linkage, screws, qd, qdd):

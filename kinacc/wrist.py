@@ -701,30 +701,34 @@ def _raw_signs(arm: WristArm, q, chain=None):
     signs : ndarray, shape (M, 4) or (M, 2)
     """
     z, o, W = _axes(arm, q, chain)
-    wrist = _triple(z[:, 4], z[:, 3], z[:, 5])
+    wrist = _triple(z[4], z[3], z[5])
     if arm.named:
-        shoulder = _triple(W - o[:, 0], z[:, 0], z[:, 1]) * arm.front_reference
-        elbow = _triple(z[:, 1], W - o[:, 1], o[:, 2] - o[:, 1])
-        reference = _triple(z[:, 1], W - o[:, 1], z[:, 0])
+        minus = lambda a, b: tuple(x - y for x, y in zip(a, b))
+        shoulder = _triple(minus(W, o[0]), z[0], z[1]) * arm.front_reference
+        elbow = _triple(z[1], minus(W, o[1]), minus(o[2], o[1]))
+        reference = _triple(z[1], minus(W, o[1]), z[0])
         return np.stack([shoulder, elbow, wrist, reference], -1)
-    columns = np.cross(z[:, :3], W[:, None, :] - o[:, :3])
+    zs, os_ = (np.stack([np.stack(v, -1) for v in vectors[:3]], 1) for vectors in (z, o))
+    columns = np.cross(zs, np.stack(W, -1)[:, None, :] - os_)
     return np.stack([np.linalg.det(columns), wrist], -1)
 
 
 def _triple(a, b, c):
-    """``a · (b × c)`` row by row, arrays (M, 3)."""
-    return (a[:, 0] * (b[:, 1] * c[:, 2] - b[:, 2] * c[:, 1])
-            + a[:, 1] * (b[:, 2] * c[:, 0] - b[:, 0] * c[:, 2])
-            + a[:, 2] * (b[:, 0] * c[:, 1] - b[:, 1] * c[:, 0]))
+    """``a · (b × c)`` sample by sample, vectors given by their components (3 arrays)."""
+    return (a[0] * (b[1] * c[2] - b[2] * c[1])
+            + a[1] * (b[2] * c[0] - b[0] * c[2])
+            + a[2] * (b[0] * c[1] - b[1] * c[0]))
 
 
 def _axes(arm: WristArm, q, chain=None):
-    """Axis directions ``z`` and points ``o`` of the pairs in chain order, (M, 6, 3) each, and
-    the wrist centre (M, 3), ground frame (from :func:`_chain`)."""
+    """Axis directions ``z`` and points ``o`` of the pairs in chain order and the wrist centre
+    ``W``, ground frame (from :func:`_chain`): z and o lists of six vectors, each vector and W
+    its three component arrays (M,)."""
     _, _, axes = _chain(arm, q, frames=True) if chain is None else chain
-    z = np.stack([np.stack(zk, -1) for zk, _ in axes], 1)
-    o = np.stack([np.stack(ok, -1) for _, ok in axes], 1)
-    W = o[:, 3] + arm.w4[2] * z[:, 3]          # on axis 4: w4 = (0, 0, d) in pair 4's frame
+    z = [tuple(zk) for zk, _ in axes]
+    o = [tuple(ok) for _, ok in axes]
+    d = arm.w4[2]                              # on axis 4: w4 = (0, 0, d) in pair 4's frame
+    W = tuple(o[3][i] + d * z[3][i] for i in range(3))
     return z, o, W
 
 

@@ -72,7 +72,7 @@ def _failed(linkage, motion, **kwargs):
 def test_missing_ground_derivative_term_fails_only_the_rotation_route(four_bar, monkeypatch):
     """α# computed as α s (the E term forgotten): the identities still hold, so only the
     independent route through rotation matrices can see it."""
-    monkeypatch.setattr(analysis, "adams_style", lambda qdd, qd, axis, omega_parent:
+    monkeypatch.setattr(analysis, "adams_style", lambda qdd, qd, axis, omega_parent, *rate:
                         np.asarray(qdd)[..., None] * axis)
     failed = _failed(*four_bar)
     assert set(failed) == {"adams_vector"}
@@ -149,7 +149,7 @@ def test_unconverged_positions_fail_the_residual(fanuc, monkeypatch):
 
 
 def test_perturbed_result_fails_through_the_cli(monkeypatch):
-    monkeypatch.setattr(analysis, "adams_style", lambda qdd, qd, axis, omega_parent:
+    monkeypatch.setattr(analysis, "adams_style", lambda qdd, qd, axis, omega_parent, *rate:
                         np.asarray(qdd)[..., None] * axis)
     result = CliRunner().invoke(main, ["check", "fanuc", "--samples", "10"])
     assert result.exit_code == 1
