@@ -130,7 +130,26 @@ class WristArm:
 
 
 # --- detection ---------------------------------------------------------------------------
+#: The arms :func:`detect` found lately, by Problem object (an analysis asks several times:
+#: the tracking, the branch listing, the naming); the Problem is kept with its answer, so an
+#: id is never taken for another object's.
+_DETECTED: dict = {}
+
+
 def detect(problem: Problem) -> WristArm | None:
+    """The wrist-partitioned arm ``problem`` poses, or None if it is not one (see
+    :func:`_detect`); remembered for the last few Problem objects."""
+    known = _DETECTED.get(id(problem))
+    if known is not None and known[0] is problem:
+        return known[1]
+    arm = _detect(problem)
+    if len(_DETECTED) >= 8:
+        _DETECTED.clear()
+    _DETECTED[id(problem)] = (problem, arm)
+    return arm
+
+
+def _detect(problem: Problem) -> WristArm | None:
     """The wrist-partitioned arm ``problem`` poses, or None if it is not one.
 
     Qualifies: inverse analysis (end-effector pose prescribed, no driven pair) of a serial
