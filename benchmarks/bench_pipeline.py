@@ -10,7 +10,9 @@ One run prints:
    them) and the total, the median of several repeats, in µs per sample;
 2. with the ``bench`` extra: the same job through Pinocchio (Newton IK loop) and the Robotics
    Toolbox's compiled ETS path, one sample at a time, their agreement with kinacc (must be
-   ≤ 1e-9) and the ratios;
+   ≤ 1e-9) and the ratios — each tool timed in rounds alternating with kinacc's largest run,
+   the ratio the median of the rounds' (this kind of shared machine changes speed by up to 2×
+   within minutes; a ratio of two separate timings would measure that);
 3. whole-process times, interleaved: ``kinacc compare fanuc --format json`` against
    ``python -c "import numpy, yaml, click"``, and ``kinacc --help`` against
    ``python -c "import click"``;
@@ -99,8 +101,11 @@ def peak_memory(intervals):
     return int(out.stdout.strip()) * 1024, time.perf_counter() - start
 
 
-def references(linkage, motion, samples):
-    """Pinocchio and RTB on the same samples; None where the package is missing."""
+def references(linkage, motion, samples, largest, rounds):
+    """Pinocchio and RTB on ``samples`` instants, against kinacc's whole pipeline on
+    ``largest`` — timed in alternating rounds, so that a change of the machine's speed (shared
+    hosts vary by 2× within minutes) affects both sides of each ratio alike; the ratio is
+    the median of the rounds'. None where the package is missing."""
     import references as ref
 
     t = np.linspace(motion.grid.start, motion.grid.stop, samples)
@@ -109,16 +114,23 @@ def references(linkage, motion, samples):
     prescribed = prescribe(problem, motion, t)
     out = {}
     for name, run, module in (("Pinocchio (Newton IK loop)", ref.run_pinocchio, "pinocchio"),
-                              ("Robotics Toolbox (compiled ETS)", ref.run_rtb, "roboticstoolbox")):
+                              ("Robotics Toolbox (compiled ETS)", ref.run_rtb, "roboticstoolbox"),
+                              ):
         try:
             __import__(module)
         except ImportError:
             out[name] = None
             continue
-        seconds, (Q, QD, QDD) = median_time(lambda: run(linkage, prescribed, result.q[0]), 3)
+        theirs, ours = [], []
+        for _ in range(rounds):
+            seconds, (Q, QD, QDD) = median_time(lambda: run(linkage, prescribed, result.q[0]), 1)
+            theirs.append(seconds / samples)
+            seconds, _ = median_time(lambda: analyse(linkage, motion, intervals=largest - 1), 1)
+            ours.append(seconds / largest)
         error = max(float(np.max(np.abs(Q - result.q))), float(np.max(np.abs(QD - result.qd))),
                     float(np.max(np.abs(QDD - result.qdd))))
-        out[name] = (seconds / samples, error)
+        ratio = statistics.median(a / b for a, b in zip(theirs, ours))
+        out[name] = (statistics.median(theirs), statistics.median(ours), ratio, error)
     return out
 
 
@@ -126,6 +138,8 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sizes", type=int, nargs="+", default=[360, 10_000, 100_000])
     parser.add_argument("--reference-samples", type=int, default=2_000)
+    parser.add_argument("--reference-rounds", type=int, default=5,
+                        help="alternating rounds of each reference tool and kinacc")
     parser.add_argument("--rounds", type=int, default=10, help="whole-process repeats")
     parser.add_argument("--memory", action="store_true", help="also measure 1,000,000 samples")
     args = parser.parse_args()
@@ -134,24 +148,24 @@ def main():
     print(f"machine: {os.cpu_count()} cores; numpy {np.__version__}; python {sys.version.split()[0]}")
     print("\n1. kinacc library pipeline, FANUC motion (median; µs per sample)")
     print(f"{'samples':>9} {'motion':>9} {'position':>9} {'rates':>9} {'total':>9}")
-    per_sample = {}
     for n in args.sizes:
         repeats = 7 if n <= 10_000 else 3
         stage, _ = pipeline(linkage, motion, n, repeats)
-        per_sample[n] = stage["total"] / n
         print(f"{n:>9} " + " ".join(f"{stage[k] / n * 1e6:>9.2f}"
                                     for k in ("motion", "position", "rates", "total")))
 
-    print(f"\n2. reference tools, one sample at a time ({args.reference_samples} samples)")
     largest = max(args.sizes)
-    for name, value in references(linkage, motion, args.reference_samples).items():
+    print(f"\n2. reference tools, one sample at a time ({args.reference_samples} samples), in "
+          f"{args.reference_rounds} rounds alternating with kinacc at {largest} samples (medians)")
+    for name, value in references(linkage, motion, args.reference_samples, largest,
+                                  args.reference_rounds).items():
         if value is None:
             print(f"   {name}: not installed (pip install '.[bench]')")
             continue
-        seconds, error = value
+        theirs, ours, ratio, error = value
         verdict = "agree" if error <= 1e-9 else "DISAGREE"
-        print(f"   {name}: {seconds * 1e6:8.1f} µs/sample; max |Δq, Δq̇, Δq̈| = {error:.1e} "
-              f"({verdict}); kinacc at {largest} samples is {seconds / per_sample[largest]:.1f}× faster")
+        print(f"   {name}: {theirs * 1e6:8.1f} µs/sample (kinacc {ours * 1e6:.2f}); "
+              f"max |Δq, Δq̇, Δq̈| = {error:.1e} ({verdict}); kinacc is {ratio:.1f}× faster")
 
     print(f"\n3. whole process (median of {args.rounds}, interleaved)")
     timed = whole_process(args.rounds)
