@@ -148,15 +148,14 @@ def compare(request: Request) -> None:
             save(compare_figure(history, marks, request.display), request.plot)
         if request.plot_components:
             save(components_figure(history, marks, request.display), request.plot_components)
-    from .table import compare_tables, summary_tables
 
-    tables = compare_tables if request.at else summary_tables
-
-    def with_adams_functions():
+    def with_adams_functions():  # tables only: JSON and CSV runs import neither it nor rich
         from rich.text import Text
 
         from .adams_functions import lines
+        from .table import compare_tables, summary_tables
 
+        tables = compare_tables if request.at else summary_tables
         return tables(result, request.display) + [Text("\n".join(lines(result.linkage)))]
 
     _emit(request, result, with_adams_functions)
@@ -180,6 +179,10 @@ def solve(request: Request) -> None:
 
         save(solve_figure(history, result if request.at else None, request.display,
                           inputs=tuple(motion.inputs)), request.plot)
-    from .table import solve_tables
 
-    _emit(request, result, lambda: solve_tables(result, request.display, motion, specs), specs)
+    def tables():
+        from .table import solve_tables
+
+        return solve_tables(result, request.display, motion, specs)
+
+    _emit(request, result, tables, specs)
