@@ -6,8 +6,11 @@ length unit. Keys beyond the contract may be added; the contract's keys keep the
 The writers stream: :func:`write_json` and :func:`write_csv` take consecutive pieces of one
 analysis (:func:`kinacc.analysis.analyse_chunks`) and write sample after sample, so no
 whole-document string is ever built; :func:`to_json` and :func:`to_csv` give the same text for
-one :class:`Result`. JSON is written one sample per line through json's C encoder (an indented
-document would need its pure-Python encoder, slower than the 360-sample analysis itself).
+one :class:`Result`. JSON is written one sample per line, each line the text ``json.dumps`` gives
+for that sample's dict (:func:`_samples`), but filled into a per-linkage template
+(:func:`_sample_lines`): building ~30 dicts per sample and walking them in the encoder cost more
+than the analysis of a 360-sample motion. An indented document would need json's pure-Python
+encoder, slower still.
 """
 
 from __future__ import annotations
@@ -63,6 +66,71 @@ def _samples(result: Result, points=()):
         yield sample
 
 
+def _sample_lines(result: Result, points=()):
+    """The JSON text of each sample of ``result``: for every ``k``, exactly
+    ``json.dumps(sample_k)`` of the dicts :func:`_samples` yields, one string per sample.
+
+    The constant parts (keys, pair names, point names) are laid out once, in a template with a
+    ``%s`` per number; the numbers of all samples are gathered into one array, column by
+    column in the template's order, and turned into text by ``float.__repr__`` (what json's
+    encoder writes for a float: the shortest text that reads back to the same double). A value
+    that occurs several times (the zeros and ones of fixed axes, ``|α#| = |α|`` on the first
+    pair) is converted once. Non-finite numbers (json writes ``NaN``/``Infinity``) and
+    non-float arrays are left to :func:`_samples` and ``json.dumps``.
+    """
+    motions = _point_motions(result, points)
+    N, n = result.q.shape
+    pieces = [result.t[:, None]]
+    for j in range(n):
+        pieces += [result.q[:, j, None], result.qd[:, j, None], result.qdd[:, j, None],
+                   result.axes[:, j], result.adams[:, j], None, result.difference[:, j], None]
+    pieces.append(result.condition[:, None])
+    for m in motions:
+        pieces += [m.position, m.velocity, m.acceleration]
+    arrays = [a for a in pieces if a is not None] + [result.axes, result.adams]
+    if not all(isinstance(a, np.ndarray) and a.dtype == np.float64 for a in arrays):
+        return [json.dumps(sample) for sample in _samples(result, points)]
+    magnitude = result.adams_magnitude
+    difference_magnitude = np.linalg.norm(result.difference, axis=-1)
+    columns, m_index = [], 0
+    for piece in pieces:
+        if piece is None:  # the two magnitudes of joint j, in turn
+            j, second = divmod(m_index, 2)
+            columns.append((difference_magnitude if second else magnitude)[:, j, None])
+            m_index += 1
+        else:
+            columns.append(piece)
+    table = np.concatenate(columns, axis=1) if N else np.zeros((0, 0))
+    if not np.isfinite(table).all():
+        return [json.dumps(sample) for sample in _samples(result, points)]
+    template = _template(result.linkage.pairs, motions)
+    width = table.shape[1] if N else 0
+    # the distinct bit patterns (so that -0.0 and 0.0 stay apart), each repr'd once
+    bits, inverse = np.unique(table.view(np.int64).reshape(-1), return_inverse=True)
+    text = list(map(float.__repr__, bits.view(np.float64).tolist()))
+    values = list(map(text.__getitem__, inverse.reshape(-1).tolist()))
+    return [template % tuple(values[k * width:(k + 1) * width]) for k in range(N)]
+
+
+def _template(pairs, motions) -> str:
+    """The ``%`` template of one sample's line (:func:`_sample_lines`)."""
+    def constant(value):  # a name as json writes it, safe inside a %-template
+        return json.dumps(value).replace("%", "%%")
+
+    joints = ", ".join(
+        '{"name": ' + constant(pair.name) + ', "type": ' + constant(pair.kind) + ', "position": %s, '
+        '"velocity": %s, "acceleration": %s, "axis": [%s, %s, %s], "adams_style": {"vector": '
+        '[%s, %s, %s], "magnitude": %s}, "difference": {"vector": [%s, %s, %s], "magnitude": %s}}'
+        for pair in pairs)
+    line = '{"t": %s, "joints": [' + joints + '], "condition_number": %s'
+    if motions:
+        line += ', "points": [' + ", ".join(
+            '{"name": ' + constant(m.spec.name) + ', "link": ' + constant(m.spec.link)
+            + ', "position": [%s, %s, %s], "velocity": [%s, %s, %s], '
+            '"acceleration": [%s, %s, %s]}' for m in motions) + "]"
+    return line + "}"
+
+
 def _point_motions(result, points):
     if not points:
         return []
@@ -92,8 +160,9 @@ def write_json(results, file, points=()) -> None:
     file.write(head[:-1] + ', "samples": [')  # head ends with "}"
     separator = "\n"
     for result in _chain(first, results):
-        for sample in _samples(result, points):
-            file.write(separator + json.dumps(sample))
+        lines = _sample_lines(result, points)
+        if lines:
+            file.write(separator + ",\n".join(lines))
             separator = ",\n"
     file.write('\n], "branch_switches": ' + json.dumps(_switches(first)) + "}\n")
 
