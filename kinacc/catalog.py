@@ -7,7 +7,6 @@ names an existing path, or ends in ``.yaml``/``.yml``, is a file.
 from __future__ import annotations
 
 import os
-from pathlib import Path
 
 from .errors import InputError
 from .source import suggest
@@ -16,12 +15,21 @@ from .source import suggest
 ALIASES = {"fanuc": "fanuc-200ib", "four-bar": "spherical-four-bar", "puma": "puma560"}
 
 
-def linkage_dir() -> Path:
-    """Folder of the shipped linkages: in the installed package, or beside it in a checkout."""
-    installed = Path(__file__).parent / "linkages"
-    if installed.is_dir():
+def _folder() -> str:
+    """:func:`linkage_dir` as a string (os.path only: resolving a name needs no pathlib)."""
+    here = os.path.dirname(__file__)
+    installed = os.path.join(here, "linkages")
+    if os.path.isdir(installed):
         return installed
-    return Path(__file__).parent.parent / "linkages"
+    return os.path.join(os.path.dirname(here), "linkages")
+
+
+def linkage_dir():
+    """Folder of the shipped linkages (a :class:`pathlib.Path`): in the installed package, or
+    beside it in a checkout."""
+    from pathlib import Path
+
+    return Path(_folder())
 
 
 def shipped() -> dict:
@@ -42,10 +50,11 @@ def resolve(argument: str) -> str:
     """
     if os.path.exists(argument) or argument.endswith((".yaml", ".yml")) or os.sep in argument:
         return argument
-    examples = shipped()
     stem = ALIASES.get(argument, argument)
-    if stem in examples:
-        return str(examples[stem])
+    candidate = os.path.join(_folder(), stem + ".yaml")
+    if stem and os.path.exists(candidate):  # a shipped example (the common case, no listing)
+        return candidate
+    examples = shipped()
     names = sorted(set(examples) | set(ALIASES))
     raise InputError(f"'{argument}' is neither a file nor a shipped example{suggest(argument, names)}; "
                      "run 'kinacc examples' for the list")
