@@ -61,9 +61,11 @@ import math
 import numbers
 import unicodedata
 import warnings
-from dataclasses import dataclass, field
+from dataclasses import field
 
 import numpy as np
+
+from .record import frozen
 
 __all__ = [
     "CONSTANTS",
@@ -1051,7 +1053,7 @@ def _compile(text, variable: str | None, allow_unknown: bool):
 # --------------------------------------------------------------------------- public API
 
 
-@dataclass(frozen=True, eq=False)
+@frozen(eq=False)
 class Jet:
     """Value and exact first and second derivatives of an expression.
 
@@ -1081,7 +1083,7 @@ def _as_output(x, shape, *taken):
     return np.array(np.broadcast_to(np.asarray(x, dtype=float), shape), dtype=float)
 
 
-@dataclass(frozen=True)
+@frozen
 class Expression:
     """An immutable compiled expression of one variable.
 

@@ -14,14 +14,15 @@ takes it as an argument beside per-sample arrays. Serial and closed linkages sha
 from __future__ import annotations
 
 from collections import deque
-from dataclasses import dataclass, field
+from dataclasses import field
 
 import numpy as np
 
+from .record import frozen
 from .transform import apply_screw_motion_z
 
 
-@dataclass(frozen=True)
+@frozen
 class Pair:
     """A one-freedom kinematic pair.
 
@@ -64,7 +65,7 @@ class Pair:
         return self.kind != "P"
 
 
-@dataclass(frozen=True)
+@frozen
 class Step:
     """One pair crossed while walking the graph: ``sign`` +1 parent→child, −1 child→parent."""
 
@@ -72,7 +73,7 @@ class Step:
     sign: int
 
 
-@dataclass(frozen=True)
+@frozen
 class Linkage:
     """A linkage: links, pairs, the fixed link, and for serial arms the end-effector.
 

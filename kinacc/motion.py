@@ -15,19 +15,20 @@ to match are exact:
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import field
 
 import numpy as np
 
 from .errors import AnalysisError
 from .expr import EvaluationError, Expression
+from .record import frozen
 from .screw import reduced_acceleration, velocity_state
 from .transform import ELEMENTARY_ROTATION, from_rotation_translation
 
 _UNIT = {"x": np.array([1.0, 0, 0]), "y": np.array([0, 1.0, 0]), "z": np.array([0, 0, 1.0])}
 
 
-@dataclass(frozen=True)
+@frozen
 class TimeGrid:
     """``intervals`` equal intervals from ``start`` to ``stop`` (``intervals + 1`` samples)."""
 
@@ -43,7 +44,7 @@ class TimeGrid:
         return self.start - 1e-12 * span <= t <= self.stop + 1e-12 * span
 
 
-@dataclass(frozen=True)
+@frozen
 class Scaled:
     """An expression of ``t`` and the factor that turns its value into SI-with-radians."""
 
@@ -70,7 +71,7 @@ class Scaled:
                 np.broadcast_to(jet.d2 * f, t.shape))
 
 
-@dataclass(frozen=True)
+@frozen
 class ConstantOrientation:
     """A constant rotation matrix ``R`` (ω = α = 0)."""
 
@@ -82,7 +83,7 @@ class ConstantOrientation:
         return np.broadcast_to(self.matrix, (N, 3, 3)), zero, zero
 
 
-@dataclass(frozen=True)
+@frozen
 class EulerOrientation:
     """``R = R_a1(φ1) · R_a2(φ2) · R_a3(φ3)``, angles as expressions of t.
 
@@ -114,7 +115,7 @@ class EulerOrientation:
         return R, omega, alpha
 
 
-@dataclass(frozen=True)
+@frozen
 class PoseMotion:
     """End-effector pose as functions of time: origin ``p(t)`` and orientation ``R(t)``."""
 
@@ -145,7 +146,7 @@ class PoseMotion:
         return T, V, A_R
 
 
-@dataclass(frozen=True)
+@frozen
 class Branch:
     """Which solution of the position equations to follow.
 
@@ -159,7 +160,7 @@ class Branch:
     name: str | None = None
 
 
-@dataclass(frozen=True)
+@frozen
 class Motion:
     """The time grid, what is prescribed on it, and the branch.
 

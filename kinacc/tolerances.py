@@ -6,10 +6,11 @@ length scale (:attr:`kinacc.model.Linkage.length_scale`), prismatic variables li
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from .record import frozen
 
 
-@dataclass(frozen=True)
+
+@frozen
 class Tolerances:
     """Solver settings.
 

@@ -8,7 +8,8 @@ from __future__ import annotations
 
 import math
 import re
-from dataclasses import dataclass
+
+from .record import frozen
 
 #: Length units, in metres.
 LENGTH = {"mm": 1e-3, "cm": 1e-2, "m": 1.0, "in": 0.0254}
@@ -18,7 +19,7 @@ ANGLE = {"rad": 1.0, "deg": math.pi / 180.0}
 _SUFFIX = re.compile(r"^(?P<body>.*?)\s*(?<![A-Za-z_0-9])(?P<unit>deg|rad|mm|cm|m|in)\s*$", re.S)
 
 
-@dataclass(frozen=True)
+@frozen
 class Units:
     """The file's declared units."""
 

@@ -25,12 +25,12 @@ is ``ACCZ(I, J, J, J)``, the same argument order.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
 
 from ..model import Linkage
+from ..record import frozen
 
 
-@dataclass(frozen=True)
+@frozen
 class AdamsExpressions:
     """The Adams function expressions of one pair.
 

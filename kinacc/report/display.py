@@ -8,9 +8,10 @@ SolidWorks prints ``deg/s²``.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
+
+from ..record import frozen
 
 #: Display angle units: factor from radians.
 ANGLE_UNITS = {"rad": 1.0, "deg": 180.0 / math.pi}
@@ -46,7 +47,7 @@ def power_label(scale: float) -> str:
     return "" if exponent == 0 else f"10{str(exponent).translate(_SUPERSCRIPT)} "
 
 
-@dataclass(frozen=True)
+@frozen
 class Display:
     """How numbers are shown to people.
 

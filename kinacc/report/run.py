@@ -10,13 +10,14 @@ from __future__ import annotations
 
 import itertools
 import sys
-from dataclasses import dataclass, field
+from dataclasses import field
 
 from ..errors import InputError
+from ..record import frozen
 from .display import Display
 
 
-@dataclass(frozen=True)
+@frozen
 class Request:
     """The options of one ``solve`` or ``compare`` command."""
 
