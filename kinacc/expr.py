@@ -59,7 +59,6 @@ from __future__ import annotations
 import ast
 import math
 import numbers
-import unicodedata
 import warnings
 from dataclasses import field
 
@@ -763,7 +762,12 @@ def _describe(value) -> str:
 def _check_variable(variable):
     if not isinstance(variable, str):
         raise ExpressionError(f"variable name must be a string, got {_describe(variable)}")
-    name = unicodedata.normalize("NFKC", variable)
+    if variable.isascii():  # NFKC leaves ASCII alone; unicodedata costs start-up time
+        name = variable
+    else:
+        import unicodedata
+
+        name = unicodedata.normalize("NFKC", variable)
     if not name.isidentifier():
         raise ExpressionError(f"variable name {variable!r} is not a valid identifier")
     if name in CONSTANTS or name in FUNCTIONS:

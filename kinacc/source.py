@@ -23,7 +23,6 @@ from __future__ import annotations
 
 import math
 import os
-import unicodedata
 
 import yaml
 
@@ -305,7 +304,9 @@ class Located:
         if isinstance(value, int) and not isinstance(value, bool) and abs(value) > _LARGEST:
             shown = self.node.value if len(self.node.value) <= 12 else self.node.value[:12] + "…"
             raise self.error(f"the number {shown} is too large (beyond {_LARGEST:.3g})")
-        if isinstance(value, str):
+        if isinstance(value, str) and not value.isprintable():  # Cc and Cs are not printable
+            import unicodedata  # only here: most files have no such character (start-up time)
+
             bad = next((ch for ch in value if unicodedata.category(ch) in ("Cc", "Cs")
                         and ch not in "\n\t"), None)
             if bad is not None:

@@ -117,3 +117,21 @@ def test_cli_json_is_the_reference_text(command):
     out = CliRunner().invoke(main, [command, "four-bar", "--format", "json", "--intervals", "40"])
     assert out.exit_code == 0, out.output
     assert out.stdout == reference_text(analyse(linkage, motion, intervals=40))
+
+
+class _Switch:
+    """Stands for a tracking.BranchSwitch: write_json only asks it for its dict."""
+
+    def __init__(self, t):
+        self.t = t
+
+    def as_dict(self):
+        return {"t": self.t, "from": "a ★", "to": "b", "note": 'say "x"'}
+
+
+def test_branch_switches_are_written_as_json_dumps_writes_them(small):
+    result = edited(small, branch_switches=(_Switch(1.0), _Switch(2.5)))
+    text = export.to_json(result)
+    assert text == reference_text(result)
+    assert json.loads(text)["branch_switches"][1]["t"] == 2.5
+

@@ -6,30 +6,40 @@ with --plot, scipy and sympy never for the shipped examples, rich never for --fo
 
 from __future__ import annotations
 
-import json
+import ast
 import subprocess
 import sys
 
 import pytest
 
 HEAVY = ("matplotlib", "scipy", "sympy", "rich", "pandas", "IPython")
+#: Lighter modules a JSON or CSV run does without (each costs 1-3 ms of a ~200 ms process):
+#: the table renderers, pathlib (names resolve with os.path), the json package (the writer
+#: uses json's C string escaper only) and unicodedata (control characters by regex).
+LAZY = ("kinacc.report.table", "kinacc.verdict", "kinacc.report.adams_functions", "pathlib",
+        "json", "unicodedata")
 
 PROBE = """
-import sys, json
+import sys
+before = set(sys.modules)  # what site imported (an editable install's finder brings pathlib)
 from kinacc.cli import main
 try:
     main({args!r})
 except SystemExit:
     pass
-print(json.dumps(sorted({{m.split('.')[0] for m in sys.modules}} & set({heavy!r}))), file=sys.stderr)
+new = set(sys.modules) - before
+seen = {{m.split('.')[0] for m in new}} | new
+print(repr(sorted(seen & set({heavy!r}))), file=sys.stderr)
 """
 
 
-def imported(*args):
-    code = PROBE.format(args=list(args), heavy=HEAVY)
+def imported(*args, among=HEAVY):
+    """Which of the modules ``among`` a fresh ``kinacc ARGS`` imported beyond what the
+    interpreter had at start (a top-level name stands for its package)."""
+    code = PROBE.format(args=list(args), heavy=among)
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd="/",
                          timeout=120)
-    return set(json.loads(out.stderr.strip().splitlines()[-1]))
+    return set(ast.literal_eval(out.stderr.strip().splitlines()[-1]))
 
 
 def test_help_imports_nothing_heavy():
@@ -48,3 +58,16 @@ def test_compare_table_needs_only_rich():
 def test_plot_brings_matplotlib(tmp_path):
     assert "matplotlib" in imported("compare", "four-bar", "--intervals", "20",
                                     "--plot", str(tmp_path / "f.png"), "--quiet")
+
+
+@pytest.mark.parametrize("args", [("compare", "fanuc", "--format", "json"),
+                                  ("solve", "four-bar", "--format", "csv", "--at", "0.35"),
+                                  ("solve", "puma", "--format", "json", "--points", "O3", "--at", "1")])
+def test_json_and_csv_runs_skip_the_table_modules_pathlib_json_and_unicodedata(args):
+    assert imported(*args, among=LAZY) == set()
+
+
+def test_a_table_run_imports_the_table_modules():
+    """The probe sees these modules when they are used (so the test above can fail)."""
+    assert {"kinacc.report.table", "kinacc.verdict"} <= imported("compare", "fanuc", "--at", "3.6",
+                                                                 among=LAZY)

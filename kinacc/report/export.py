@@ -16,9 +16,13 @@ encoder, slower still.
 from __future__ import annotations
 
 import io
-import json
 
 import numpy as np
+
+try:  # the string escaper of json.dumps, without importing the json package (~1.3 ms)
+    from _json import encode_basestring_ascii as _quote
+except ImportError:  # pragma: no cover - a Python without json's C accelerator
+    from json.encoder import encode_basestring_ascii as _quote
 
 from ..analysis import Result
 
@@ -89,7 +93,7 @@ def _sample_lines(result: Result, points=()):
         pieces += [m.position, m.velocity, m.acceleration]
     arrays = [a for a in pieces if a is not None] + [result.axes, result.adams]
     if not all(isinstance(a, np.ndarray) and a.dtype == np.float64 for a in arrays):
-        return [json.dumps(sample) for sample in _samples(result, points)]
+        return _dumped_samples(result, points)
     magnitude = result.adams_magnitude
     difference_magnitude = np.linalg.norm(result.difference, axis=-1)
     columns, m_index = [], 0
@@ -102,7 +106,7 @@ def _sample_lines(result: Result, points=()):
             columns.append(piece)
     table = np.concatenate(columns, axis=1) if N else np.zeros((0, 0))
     if not np.isfinite(table).all():
-        return [json.dumps(sample) for sample in _samples(result, points)]
+        return _dumped_samples(result, points)
     template = _template(result.linkage.pairs, motions)
     width = table.shape[1] if N else 0
     # the distinct bit patterns (so that -0.0 and 0.0 stay apart), each repr'd once
@@ -115,7 +119,7 @@ def _sample_lines(result: Result, points=()):
 def _template(pairs, motions) -> str:
     """The ``%`` template of one sample's line (:func:`_sample_lines`)."""
     def constant(value):  # a name as json writes it, safe inside a %-template
-        return json.dumps(value).replace("%", "%%")
+        return _json_value(value).replace("%", "%%")
 
     joints = ", ".join(
         '{"name": ' + constant(pair.name) + ', "type": ' + constant(pair.kind) + ', "position": %s, '
@@ -129,6 +133,21 @@ def _template(pairs, motions) -> str:
             + ', "position": [%s, %s, %s], "velocity": [%s, %s, %s], '
             '"acceleration": [%s, %s, %s]}' for m in motions) + "]"
     return line + "}"
+
+
+def _dumped_samples(result: Result, points=()) -> list:
+    import json
+
+    return [json.dumps(sample) for sample in _samples(result, points)]
+
+
+def _json_value(value) -> str:
+    """``json.dumps(value)``; a string (the common case) without importing json."""
+    if isinstance(value, str):
+        return _quote(value)
+    import json
+
+    return json.dumps(value)
 
 
 def _point_motions(result, points):
@@ -156,15 +175,17 @@ def write_json(results, file, points=()) -> None:
     """
     results = iter(results)
     first = next(results)
-    head = json.dumps(_header(first.linkage))
-    file.write(head[:-1] + ', "samples": [')  # head ends with "}"
+    linkage = first.linkage  # json.dumps(_header(linkage)) without its closing "}"
+    file.write('{"linkage": ' + _json_value(linkage.name) + ', "units": {"length": '
+               + _json_value(linkage.length_unit) + ', "angle": "rad", "time": "s"}, "samples": [')
     separator = "\n"
     for result in _chain(first, results):
         lines = _sample_lines(result, points)
         if lines:
             file.write(separator + ",\n".join(lines))
             separator = ",\n"
-    file.write('\n], "branch_switches": ' + json.dumps(_switches(first)) + "}\n")
+    switches = _switches(first)
+    file.write('\n], "branch_switches": ' + (_json_value(switches) if switches else "[]") + "}\n")
 
 
 def write_csv(results, file) -> None:
