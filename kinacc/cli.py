@@ -122,7 +122,30 @@ def _request(linkage, at, fmt, intervals, branch, plot, angle_unit, scale, quiet
                    quiet=quiet, **extra)
 
 
-@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+#: Young-generation threshold of the garbage collector in a ``kinacc`` process (CPython's
+#: default is 700). A ``compare`` run allocates ~10⁵ container objects while importing numpy
+#: and its own modules, almost none of them garbage; at 700 the collector runs ~50 times and
+#: re-examines them for ~15 ms (a tenth of the process). At 50,000 it runs once or not at all
+#: in a short run and still every 50,000 net allocations in a long one, so reference cycles
+#: stay bounded (a few MB at most).
+GC_YOUNG_THRESHOLD = 50_000
+
+
+class _Kinacc(click.Group):
+    """The command group. Run as the process's command (arguments from ``sys.argv``: the
+    ``kinacc`` script, ``python -m kinacc.cli``) it sets :data:`GC_YOUNG_THRESHOLD` first; called
+    with explicit arguments (tests, ``CliRunner``, a program embedding it) it leaves the
+    interpreter's collector alone."""
+
+    def main(self, args=None, *more, **options):
+        if args is None:
+            import gc
+
+            gc.set_threshold(GC_YOUNG_THRESHOLD, *gc.get_threshold()[1:])
+        return super().main(args, *more, **options)
+
+
+@click.group(cls=_Kinacc, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(__version__, prog_name="kinacc")
 def main():
     """Kinematic analysis of spatial linkages: positions, velocities and accelerations by screw

@@ -71,3 +71,19 @@ def test_a_table_run_imports_the_table_modules():
     """The probe sees these modules when they are used (so the test above can fail)."""
     assert {"kinacc.report.table", "kinacc.verdict"} <= imported("compare", "fanuc", "--at", "3.6",
                                                                  among=LAZY)
+
+
+@pytest.mark.parametrize("call, expected", [("main()", "tuned"), ("main(['examples'])", "default")])
+def test_the_collector_is_tuned_only_for_a_process_run(call, expected):
+    """As the process's command (arguments from sys.argv) kinacc raises the collector's
+    young-generation threshold (~15 ms of a compare run); called with explicit arguments, as
+    tests and embedding programs do, it leaves the interpreter alone."""
+    code = ("import gc, sys\nfrom kinacc.cli import GC_YOUNG_THRESHOLD, main\n"
+            "before = gc.get_threshold()\nsys.argv = ['kinacc', 'examples']\n"
+            f"try:\n    {call}\nexcept SystemExit:\n    pass\n"
+            "after = gc.get_threshold()\n"
+            "print('tuned' if after == (GC_YOUNG_THRESHOLD,) + before[1:] else "
+            "'default' if after == before else after, file=sys.stderr)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert "fanuc-200ib (fanuc)" in out.stdout
+    assert out.stderr.strip().splitlines()[-1] == expected
