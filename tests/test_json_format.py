@@ -135,3 +135,11 @@ def test_branch_switches_are_written_as_json_dumps_writes_them(small):
     assert text == reference_text(result)
     assert json.loads(text)["branch_switches"][1]["t"] == 2.5
 
+
+
+def test_text_blocks_join_into_the_same_document(small, monkeypatch):
+    """Samples are turned into text TEXT_BLOCK at a time; the blocks' seams are invisible."""
+    whole = export.to_json(small)
+    monkeypatch.setattr(export, "TEXT_BLOCK", 3)  # 4 samples: a block of 3, then of 1
+    assert [len(b) for b in export._sample_blocks(small)] == [3, 1]
+    assert export.to_json(small) == whole == reference_text(small)

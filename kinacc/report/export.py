@@ -8,7 +8,7 @@ analysis (:func:`kinacc.analysis.analyse_chunks`) and write sample after sample,
 whole-document string is ever built; :func:`to_json` and :func:`to_csv` give the same text for
 one :class:`Result`. JSON is written one sample per line, each line the text ``json.dumps`` gives
 for that sample's dict (:func:`_samples`), but filled into a per-linkage template
-(:func:`_sample_lines`): building ~30 dicts per sample and walking them in the encoder cost more
+(:func:`_sample_blocks`): building ~30 dicts per sample and walking them in the encoder cost more
 than the analysis of a 360-sample motion. An indented document would need json's pure-Python
 encoder, slower still.
 """
@@ -70,17 +70,21 @@ def _samples(result: Result, points=()):
         yield sample
 
 
-def _sample_lines(result: Result, points=()):
-    """The JSON text of each sample of ``result``: for every ``k``, exactly
-    ``json.dumps(sample_k)`` of the dicts :func:`_samples` yields, one string per sample.
+#: Samples turned into text at a time: bounds the memory a long piece's text takes (~3 kB a
+#: sample for a 6-pair arm) and lets the memory of one block be reused for the next.
+TEXT_BLOCK = 1000
+
+
+def _sample_blocks(result: Result, points=()):
+    """The JSON text of the samples of ``result``, as lists of at most :data:`TEXT_BLOCK`
+    lines: line ``k`` is exactly ``json.dumps(sample_k)`` of the dicts :func:`_samples` yields.
 
     The constant parts (keys, pair names, point names) are laid out once, in a template with a
     ``%s`` per number; the numbers of all samples are gathered into one array, column by
     column in the template's order, and turned into text by ``float.__repr__`` (what json's
-    encoder writes for a float: the shortest text that reads back to the same double). A value
-    that occurs several times (the zeros and ones of fixed axes, ``|α#| = |α|`` on the first
-    pair) is converted once. Non-finite numbers (json writes ``NaN``/``Infinity``) and
-    non-float arrays are left to :func:`_samples` and ``json.dumps``.
+    encoder writes for a float: the shortest text that reads back to the same double).
+    Non-finite numbers (json writes ``NaN``/``Infinity``) and non-float arrays are left to
+    :func:`_samples` and ``json.dumps``.
     """
     motions = _point_motions(result, points)
     N, n = result.q.shape
@@ -93,7 +97,10 @@ def _sample_lines(result: Result, points=()):
         pieces += [m.position, m.velocity, m.acceleration]
     arrays = [a for a in pieces if a is not None] + [result.axes, result.adams]
     if not all(isinstance(a, np.ndarray) and a.dtype == np.float64 for a in arrays):
-        return _dumped_samples(result, points)
+        yield _dumped_samples(result, points)
+        return
+    if N == 0:
+        return
     magnitude = result.adams_magnitude
     difference_magnitude = np.linalg.norm(result.difference, axis=-1)
     columns, m_index = [], 0
@@ -104,20 +111,18 @@ def _sample_lines(result: Result, points=()):
             m_index += 1
         else:
             columns.append(piece)
-    table = np.concatenate(columns, axis=1) if N else np.zeros((0, 0))
+    table = np.concatenate(columns, axis=1)
     if not np.isfinite(table).all():
-        return _dumped_samples(result, points)
+        yield _dumped_samples(result, points)
+        return
     template = _template(result.linkage.pairs, motions)
-    width = table.shape[1] if N else 0
-    # the distinct bit patterns (so that -0.0 and 0.0 stay apart), each repr'd once
-    bits, inverse = np.unique(table.view(np.int64).reshape(-1), return_inverse=True)
-    text = list(map(float.__repr__, bits.view(np.float64).tolist()))
-    values = list(map(text.__getitem__, inverse.reshape(-1).tolist()))
-    return [template % tuple(values[k * width:(k + 1) * width]) for k in range(N)]
+    text = float.__repr__
+    for start in range(0, N, TEXT_BLOCK):
+        yield [template % tuple(map(text, row)) for row in table[start:start + TEXT_BLOCK].tolist()]
 
 
 def _template(pairs, motions) -> str:
-    """The ``%`` template of one sample's line (:func:`_sample_lines`)."""
+    """The ``%`` template of one sample's line (:func:`_sample_blocks`)."""
     def constant(value):  # a name as json writes it, safe inside a %-template
         return _json_value(value).replace("%", "%%")
 
@@ -180,10 +185,10 @@ def write_json(results, file, points=()) -> None:
                + _json_value(linkage.length_unit) + ', "angle": "rad", "time": "s"}, "samples": [')
     separator = "\n"
     for result in _chain(first, results):
-        lines = _sample_lines(result, points)
-        if lines:
-            file.write(separator + ",\n".join(lines))
-            separator = ",\n"
+        for lines in _sample_blocks(result, points):
+            if lines:
+                file.write(separator + ",\n".join(lines))
+                separator = ",\n"
     switches = _switches(first)
     file.write('\n], "branch_switches": ' + (_json_value(switches) if switches else "[]") + "}\n")
 
