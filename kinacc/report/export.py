@@ -70,9 +70,11 @@ def _samples(result: Result, points=()):
         yield sample
 
 
-#: Samples turned into text at a time: bounds the memory a long piece's text takes (~3 kB a
-#: sample for a 6-pair arm) and lets the memory of one block be reused for the next.
-TEXT_BLOCK = 1000
+#: Samples turned into text, and written, at a time (~3 kB a sample for a 6-pair arm): a block's
+#: text stays below the size at which malloc maps fresh pages for each string, so the memory
+#: of one block is reused by the next (writing FANUC's 361 samples as one string: 18.7 ms
+#: in a fresh process; 32 at a time: 17.1 ms).
+TEXT_BLOCK = 32
 
 
 def _sample_blocks(result: Result, points=()):
