@@ -32,6 +32,11 @@ def frozen(cls=None, /, *, eq: bool = True):
 
 
 def _make(cls, eq: bool):
+    if not cls.__doc__:
+        # dataclass would describe the class by inspect.signature(cls), which before our
+        # __init__ exists means parsing object.__init__'s text signature with tokenize (whose
+        # regular expressions take ~2 ms to compile); the field names say as much
+        cls.__doc__ = f"{cls.__name__}({', '.join(cls.__dict__.get('__annotations__', {}))})"
     cls = dataclass(cls, init=False, repr=False, eq=False)
     every = fields(cls)
     if any(not f.init or f.kw_only for f in every):

@@ -165,3 +165,16 @@ def test_unsupported_fields_are_refused():
 
     with pytest.raises(TypeError, match="keyword-only"):
         frozen(KeywordOnly)
+
+
+def test_a_class_without_docstring_is_described_by_its_fields_without_tokenize():
+    """dataclass's own description would parse a signature with tokenize, compiling its regular
+    expressions (~2 ms of start-up)."""
+    import subprocess
+    import sys
+
+    code = ("import tokenize\nfrom kinacc.record import frozen\n"
+            "@frozen\nclass Bare:\n    q: float\n    n: int = 0\n"
+            "print(Bare.__doc__, Bare(1.0), tokenize._compile.cache_info().currsize)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert out.stdout.split("\n")[0] == "Bare(q, n) Bare(q=1.0, n=0) 0", out.stderr
