@@ -14,6 +14,7 @@ Every error names the file, line and key (:mod:`kinacc.source`).
 
 from __future__ import annotations
 
+import math
 import re
 
 import numpy as np
@@ -146,7 +147,7 @@ def expression(node: Located, kind: str, units: Units, variable: str = "t") -> S
         text, unit = split_unit(text)
         if unit is not None and unit_kind(unit) != kind:
             raise node.error(f"'{unit}' is not a unit of {kind}")
-    elif not np.isfinite(text):
+    elif not math.isfinite(text):  # a Python int beyond int64 would make np.isfinite raise
         raise node.error(f"expected a finite number; got {text}")
     try:
         parsed = parse_expression(text, variable=variable)

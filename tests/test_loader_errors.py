@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import pytest
 from click.testing import CliRunner
 
@@ -105,3 +107,19 @@ def test_unreachable_pose_is_an_analysis_failure(tmp_path):
     assert result.exit_code == 1, result.output
     assert "at t = " in result.stderr and "out of reach" in result.stderr
     assert "Traceback" not in result.output
+
+
+def test_a_whole_number_beyond_int64_in_a_motion_is_read_as_a_number(tmp_path):
+    """YAML reads 1947111321950560360698936123457536 as a Python int that numpy cannot hold
+    (np.isfinite raised TypeError: an internal error); it is a finite double like 1.947e36."""
+    from kinacc.loader import load
+
+    text = (linkage_dir() / "spherical-four-bar.yaml").read_text(encoding="utf-8")
+    big = text.replace("3-4: 2*pi*t rad", "3-4: 1947111321950560360698936123457536")
+    assert big != text
+    path = write(tmp_path, big)
+    _, motion = load(path)
+    value, _, _ = motion.inputs[3].jet([0.0])
+    assert value[0] == pytest.approx(1947111321950560360698936123457536 * math.pi / 180, rel=1e-15)
+    result = run("solve", path, "--intervals", "4", "--format", "csv")
+    assert result.exit_code == 0 and "internal error" not in result.output, result.output
