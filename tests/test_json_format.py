@@ -84,7 +84,7 @@ def test_non_finite_numbers_are_written_as_json_writes_them(small):
 def test_names_are_escaped_as_json_escapes_them(small):
     """Quotes, backslashes, '%' (the template's own marker), control and non-ASCII characters
     in pair and linkage names."""
-    names = ['a"b', "c\\d", "50%", "%s%%", "θ₁ – ü", "tab\there"]
+    names = ['a"b', "c\\d", "50%", "%s%%", "θ₁ – ü", "tab\there\0nul"]
     pairs = tuple(dataclasses.replace(p, name=n) for p, n in zip(small.linkage.pairs, names))
     linkage = dataclasses.replace(small.linkage, pairs=pairs, name="100% \"arm\" ★")
     result = edited(small, linkage=linkage)
@@ -143,3 +143,19 @@ def test_text_blocks_join_into_the_same_document(small, monkeypatch):
     monkeypatch.setattr(export, "TEXT_BLOCK", 3)  # 4 samples: a block of 3, then of 1
     assert [len(b) for b in export._sample_blocks(small)] == [3, 1]
     assert export.to_json(small) == whole == reference_text(small)
+
+
+def test_numbers_the_same_at_every_sample_keep_their_text(small):
+    """A column that is the same double at every sample goes into the template once: -0.0 and
+    0.0 are different doubles there, and a column that is zero but once is not constant."""
+    qd = small.qd.copy()
+    qd[:, 0] = -0.0            # the same -0.0 throughout
+    qd[:, 1] = 0.0
+    qd[2, 1] = -0.0            # 0.0 but once
+    qd[:, 2] = 0.1 + 0.2       # a constant that needs 17 digits
+    result = edited(small, qd=qd)
+    text = export.to_json(result)
+    assert text == reference_text(result)
+    velocities = [[j["velocity"] for j in s["joints"][:3]] for s in json.loads(text)["samples"]]
+    assert [str(v[1]) for v in velocities] == ["0.0", "0.0", "-0.0", "0.0"]
+    assert '"velocity": -0.0' in text and '"velocity": 0.30000000000000004' in text

@@ -81,10 +81,11 @@ def _sample_blocks(result: Result, points=()):
     """The JSON text of the samples of ``result``, as lists of at most :data:`TEXT_BLOCK`
     lines: line ``k`` is exactly ``json.dumps(sample_k)`` of the dicts :func:`_samples` yields.
 
-    The constant parts (keys, pair names, point names) are laid out once, in a template with a
-    ``%s`` per number; the numbers of all samples are gathered into one array, column by
-    column in the template's order, and turned into text by ``float.__repr__`` (what json's
-    encoder writes for a float: the shortest text that reads back to the same double).
+    The constant parts (keys, pair names, point names, and numbers that are the same at every
+    sample) are laid out once, in a template with a ``%s`` per other number; the numbers of all
+    samples are gathered into one array, column by column in the line's order, and turned into
+    text by ``float.__repr__`` (what json's encoder writes for a float: the shortest text that
+    reads back to the same double).
     Non-finite numbers (json writes ``NaN``/``Infinity``) and non-float arrays are left to
     :func:`_samples` and ``json.dumps``.
     """
@@ -117,29 +118,38 @@ def _sample_blocks(result: Result, points=()):
     if not np.isfinite(table).all():
         yield _dumped_samples(result, points)
         return
-    template = _template(result.linkage.pairs, motions)
     text = float.__repr__
+    # a column holding the same double at every sample (a fixed axis, the zero difference of
+    # the first pair; most columns of a planar linkage) is written into the template once
+    bits = table.view(np.int64)  # bit patterns: -0.0 is not 0.0
+    fixed = (bits == bits[0]).all(axis=0)
+    parts = _line_parts(result.linkage.pairs, motions)
+    first = table[0].tolist()
+    template = parts[0].replace("%", "%%") + "".join(
+        (text(first[j]) if fixed[j] else "%s") + part.replace("%", "%%")
+        for j, part in enumerate(parts[1:]))
+    varying = table[:, ~fixed]
     for start in range(0, N, TEXT_BLOCK):
-        yield [template % tuple(map(text, row)) for row in table[start:start + TEXT_BLOCK].tolist()]
+        yield [template % tuple(map(text, row))
+               for row in varying[start:start + TEXT_BLOCK].tolist()]
 
 
-def _template(pairs, motions) -> str:
-    """The ``%`` template of one sample's line (:func:`_sample_blocks`)."""
-    def constant(value):  # a name as json writes it, safe inside a %-template
-        return _json_value(value).replace("%", "%%")
-
+def _line_parts(pairs, motions) -> list:
+    """The text of one sample's line between its numbers (:func:`_sample_blocks`): the
+    numbers go between consecutive parts, in the order of the columns of the table."""
+    number = "\0"  # json escapes a NUL in a name, so it marks only the numbers' places
     joints = ", ".join(
-        '{"name": ' + constant(pair.name) + ', "type": ' + constant(pair.kind) + ', "position": %s, '
-        '"velocity": %s, "acceleration": %s, "axis": [%s, %s, %s], "adams_style": {"vector": '
-        '[%s, %s, %s], "magnitude": %s}, "difference": {"vector": [%s, %s, %s], "magnitude": %s}}'
-        for pair in pairs)
-    line = '{"t": %s, "joints": [' + joints + '], "condition_number": %s'
+        '{"name": ' + _json_value(pair.name) + ', "type": ' + _json_value(pair.kind)
+        + ', "position": \0, "velocity": \0, "acceleration": \0, "axis": [\0, \0, \0], '
+        '"adams_style": {"vector": [\0, \0, \0], "magnitude": \0}, '
+        '"difference": {"vector": [\0, \0, \0], "magnitude": \0}}' for pair in pairs)
+    line = '{"t": \0, "joints": [' + joints + '], "condition_number": \0'
     if motions:
         line += ', "points": [' + ", ".join(
-            '{"name": ' + constant(m.spec.name) + ', "link": ' + constant(m.spec.link)
-            + ', "position": [%s, %s, %s], "velocity": [%s, %s, %s], '
-            '"acceleration": [%s, %s, %s]}' for m in motions) + "]"
-    return line + "}"
+            '{"name": ' + _json_value(m.spec.name) + ', "link": ' + _json_value(m.spec.link)
+            + ', "position": [\0, \0, \0], "velocity": [\0, \0, \0], '
+            '"acceleration": [\0, \0, \0]}' for m in motions) + "]"
+    return (line + "}").split(number)
 
 
 def _dumped_samples(result: Result, points=()) -> list:
