@@ -85,9 +85,8 @@ def _sample_blocks(result: Result, points=()):
     sample) are laid out once, in a template with a ``%s`` per other number; the numbers of all
     samples are gathered into one array, column by column in the line's order, and turned into
     text by ``float.__repr__`` (what json's encoder writes for a float: the shortest text that
-    reads back to the same double).
-    Non-finite numbers (json writes ``NaN``/``Infinity``) and non-float arrays are left to
-    :func:`_samples` and ``json.dumps``.
+    reads back to the same double). Non-finite numbers (json writes ``NaN``/``Infinity``) and
+    non-float arrays are left to :func:`_samples` and ``json.dumps``.
     """
     motions = _point_motions(result, points)
     N, n = result.q.shape
