@@ -59,11 +59,12 @@ from __future__ import annotations
 import ast
 import math
 import numbers
-import unicodedata
 import warnings
-from dataclasses import dataclass, field
+from dataclasses import field
 
 import numpy as np
+
+from .record import frozen
 
 __all__ = [
     "CONSTANTS",
@@ -761,7 +762,12 @@ def _describe(value) -> str:
 def _check_variable(variable):
     if not isinstance(variable, str):
         raise ExpressionError(f"variable name must be a string, got {_describe(variable)}")
-    name = unicodedata.normalize("NFKC", variable)
+    if variable.isascii():  # NFKC leaves ASCII alone; unicodedata costs start-up time
+        name = variable
+    else:
+        import unicodedata
+
+        name = unicodedata.normalize("NFKC", variable)
     if not name.isidentifier():
         raise ExpressionError(f"variable name {variable!r} is not a valid identifier")
     if name in CONSTANTS or name in FUNCTIONS:
@@ -1051,7 +1057,7 @@ def _compile(text, variable: str | None, allow_unknown: bool):
 # --------------------------------------------------------------------------- public API
 
 
-@dataclass(frozen=True, eq=False)
+@frozen(eq=False)
 class Jet:
     """Value and exact first and second derivatives of an expression.
 
@@ -1081,7 +1087,7 @@ def _as_output(x, shape, *taken):
     return np.array(np.broadcast_to(np.asarray(x, dtype=float), shape), dtype=float)
 
 
-@dataclass(frozen=True)
+@frozen
 class Expression:
     """An immutable compiled expression of one variable.
 

@@ -6,16 +6,23 @@ length unit. Keys beyond the contract may be added; the contract's keys keep the
 The writers stream: :func:`write_json` and :func:`write_csv` take consecutive pieces of one
 analysis (:func:`kinacc.analysis.analyse_chunks`) and write sample after sample, so no
 whole-document string is ever built; :func:`to_json` and :func:`to_csv` give the same text for
-one :class:`Result`. JSON is written one sample per line through json's C encoder (an indented
-document would need its pure-Python encoder, slower than the 360-sample analysis itself).
+one :class:`Result`. JSON is written one sample per line, each line the text ``json.dumps`` gives
+for that sample's dict (:func:`_samples`), but filled into a per-linkage template
+(:func:`_sample_blocks`): building ~30 dicts per sample and walking them in the encoder cost more
+than the analysis of a 360-sample motion. An indented document would need json's pure-Python
+encoder, slower still.
 """
 
 from __future__ import annotations
 
 import io
-import json
 
 import numpy as np
+
+try:  # the string escaper of json.dumps, without importing the json package (~1.3 ms)
+    from _json import encode_basestring_ascii as _quote
+except ImportError:  # pragma: no cover - a Python without json's C accelerator
+    from json.encoder import encode_basestring_ascii as _quote
 
 from ..analysis import Result
 
@@ -63,6 +70,102 @@ def _samples(result: Result, points=()):
         yield sample
 
 
+#: Samples turned into text, and written, at a time (~3 kB a sample for a 6-pair arm): a block's
+#: text stays below the size at which malloc maps fresh pages for each string, so the memory
+#: of one block is reused by the next (writing FANUC's 361 samples as one string: 18.7 ms
+#: in a fresh process; 32 at a time: 17.1 ms).
+TEXT_BLOCK = 32
+
+
+def _sample_blocks(result: Result, points=()):
+    """The JSON text of the samples of ``result``, as lists of at most :data:`TEXT_BLOCK`
+    lines: line ``k`` is exactly ``json.dumps(sample_k)`` of the dicts :func:`_samples` yields.
+
+    The constant parts (keys, pair names, point names, and numbers that are the same at every
+    sample) are laid out once, in a template with a ``%s`` per other number; the numbers of all
+    samples are gathered into one array, column by column in the line's order, and turned into
+    text by ``float.__repr__`` (what json's encoder writes for a float: the shortest text that
+    reads back to the same double). Non-finite numbers (json writes ``NaN``/``Infinity``) and
+    non-float arrays are left to :func:`_samples` and ``json.dumps``.
+    """
+    motions = _point_motions(result, points)
+    N, n = result.q.shape
+    pieces = [result.t[:, None]]
+    for j in range(n):
+        pieces += [result.q[:, j, None], result.qd[:, j, None], result.qdd[:, j, None],
+                   result.axes[:, j], result.adams[:, j], None, result.difference[:, j], None]
+    pieces.append(result.condition[:, None])
+    for m in motions:
+        pieces += [m.position, m.velocity, m.acceleration]
+    arrays = [a for a in pieces if a is not None] + [result.axes, result.adams]
+    if not all(isinstance(a, np.ndarray) and a.dtype == np.float64 for a in arrays):
+        yield _dumped_samples(result, points)
+        return
+    if N == 0:
+        return
+    magnitude = result.adams_magnitude
+    difference_magnitude = np.linalg.norm(result.difference, axis=-1)
+    columns, m_index = [], 0
+    for piece in pieces:
+        if piece is None:  # the two magnitudes of joint j, in turn
+            j, second = divmod(m_index, 2)
+            columns.append((difference_magnitude if second else magnitude)[:, j, None])
+            m_index += 1
+        else:
+            columns.append(piece)
+    table = np.concatenate(columns, axis=1)
+    if not np.isfinite(table).all():
+        yield _dumped_samples(result, points)
+        return
+    text = float.__repr__
+    # a column holding the same double at every sample (a fixed axis, the zero difference of
+    # the first pair; most columns of a planar linkage) is written into the template once
+    bits = table.view(np.int64)  # bit patterns: -0.0 is not 0.0
+    fixed = (bits == bits[0]).all(axis=0)
+    parts = _line_parts(result.linkage.pairs, motions)
+    first = table[0].tolist()
+    template = parts[0].replace("%", "%%") + "".join(
+        (text(first[j]) if fixed[j] else "%s") + part.replace("%", "%%")
+        for j, part in enumerate(parts[1:]))
+    varying = table[:, ~fixed]
+    for start in range(0, N, TEXT_BLOCK):
+        yield [template % tuple(map(text, row))
+               for row in varying[start:start + TEXT_BLOCK].tolist()]
+
+
+def _line_parts(pairs, motions) -> list:
+    """The text of one sample's line between its numbers (:func:`_sample_blocks`): the
+    numbers go between consecutive parts, in the order of the columns of the table."""
+    number = "\0"  # json escapes a NUL in a name, so it marks only the numbers' places
+    joints = ", ".join(
+        '{"name": ' + _json_value(pair.name) + ', "type": ' + _json_value(pair.kind)
+        + ', "position": \0, "velocity": \0, "acceleration": \0, "axis": [\0, \0, \0], '
+        '"adams_style": {"vector": [\0, \0, \0], "magnitude": \0}, '
+        '"difference": {"vector": [\0, \0, \0], "magnitude": \0}}' for pair in pairs)
+    line = '{"t": \0, "joints": [' + joints + '], "condition_number": \0'
+    if motions:
+        line += ', "points": [' + ", ".join(
+            '{"name": ' + _json_value(m.spec.name) + ', "link": ' + _json_value(m.spec.link)
+            + ', "position": [\0, \0, \0], "velocity": [\0, \0, \0], '
+            '"acceleration": [\0, \0, \0]}' for m in motions) + "]"
+    return (line + "}").split(number)
+
+
+def _dumped_samples(result: Result, points=()) -> list:
+    import json
+
+    return [json.dumps(sample) for sample in _samples(result, points)]
+
+
+def _json_value(value) -> str:
+    """``json.dumps(value)``; a string (the common case) without importing json."""
+    if isinstance(value, str):
+        return _quote(value)
+    import json
+
+    return json.dumps(value)
+
+
 def _point_motions(result, points):
     if not points:
         return []
@@ -88,14 +191,17 @@ def write_json(results, file, points=()) -> None:
     """
     results = iter(results)
     first = next(results)
-    head = json.dumps(_header(first.linkage))
-    file.write(head[:-1] + ', "samples": [')  # head ends with "}"
+    linkage = first.linkage  # json.dumps(_header(linkage)) without its closing "}"
+    file.write('{"linkage": ' + _json_value(linkage.name) + ', "units": {"length": '
+               + _json_value(linkage.length_unit) + ', "angle": "rad", "time": "s"}, "samples": [')
     separator = "\n"
     for result in _chain(first, results):
-        for sample in _samples(result, points):
-            file.write(separator + json.dumps(sample))
-            separator = ",\n"
-    file.write('\n], "branch_switches": ' + json.dumps(_switches(first)) + "}\n")
+        for lines in _sample_blocks(result, points):
+            if lines:
+                file.write(separator + ",\n".join(lines))
+                separator = ",\n"
+    switches = _switches(first)
+    file.write('\n], "branch_switches": ' + (_json_value(switches) if switches else "[]") + "}\n")
 
 
 def write_csv(results, file) -> None:
