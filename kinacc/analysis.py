@@ -16,7 +16,7 @@ FANUC run streamed as CSV peaked at 190 MB resident (measured with ``/usr/bin/ti
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from functools import cached_property
 
 import numpy as np
@@ -28,6 +28,7 @@ from .kinematics import screws_at
 from .model import Linkage
 from .motion import Branch, Motion, TimeGrid
 from .position import advance, closure_residual, follow, prescribe, rates_at, solve_start
+from .record import frozen
 from .screw import lie_product
 from .tolerances import DEFAULT, Tolerances
 
@@ -38,7 +39,7 @@ from .tolerances import DEFAULT, Tolerances
 CHUNK = 10_000
 
 
-@dataclass(frozen=True)
+@frozen
 class Result:
     """Per-sample results (Pinocchio's ``Data``); N samples, n pairs in file order.
 

@@ -10,7 +10,6 @@ the list may be incomplete and says so. :func:`select` picks the one a :class:`B
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -18,6 +17,7 @@ from .equations import Problem
 from .errors import AnalysisError, InputError
 from .motion import Branch
 from .position import Prescribed
+from .record import frozen
 from .tolerances import DEFAULT, Tolerances
 
 #: Starts of the numeric search, and the seed that makes it repeatable.
@@ -35,7 +35,7 @@ DISTINCT = 1e-6
 CLOSED_FORMS: list = []
 
 
-@dataclass(frozen=True)
+@frozen
 class Solution:
     """One solution of the position equations at an instant.
 
@@ -54,7 +54,7 @@ class Solution:
     condition: float
 
 
-@dataclass(frozen=True)
+@frozen
 class Solutions:
     """The solutions at an instant, in a fixed order; ``complete`` is False for a numeric search."""
 

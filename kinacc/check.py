@@ -36,7 +36,6 @@ by the largest value of the quantity over the motion (stated in each :class:`Che
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -45,6 +44,7 @@ from .errors import AnalysisError
 from .kinematics import link_poses
 from .model import Linkage
 from .motion import Motion
+from .record import frozen
 from .tolerances import DEFAULT, Tolerances
 
 #: h = STEP_FRACTION · τ. With the Richardson remainders h⁴ f⁽⁵⁾/30 and h⁴ f⁽⁶⁾/90 and the
@@ -75,7 +75,7 @@ DEFAULT_SAMPLES = 100
 EPS = float(np.finfo(float).eps)
 
 
-@dataclass(frozen=True)
+@frozen
 class Check:
     """One check: the largest error over the motion, where it occurs and whether it passes.
 
@@ -112,7 +112,7 @@ class Check:
         return bool(math.isfinite(self.error) and self.error <= self.tolerance)
 
 
-@dataclass(frozen=True)
+@frozen
 class Steps:
     """How the finite differences were taken.
 
@@ -134,7 +134,7 @@ class Steps:
     grid: int
 
 
-@dataclass(frozen=True)
+@frozen
 class Verification:
     """What :func:`verify` found: the checks in a fixed order and the steps it used."""
 

@@ -32,7 +32,6 @@ search runs instead, so a wrong closed form can never pass silently.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -40,6 +39,7 @@ from .branch import CLOSED_FORMS, DISTINCT, Solution, distance, wrap
 from .equations import Problem
 from .kinematics import step_transform
 from .position import Prescribed, newton
+from .record import frozen
 from .tolerances import DEFAULT
 from .transform import invert, screw_motion_z
 
@@ -51,7 +51,7 @@ TANGENCY = 1e-12
 POLISH = 1e-6
 
 
-@dataclass(frozen=True)
+@frozen
 class Factor:
     """One step of the loop as an exponential ``F · Z(σ θ) · F⁻¹`` about its axis frame ``F``."""
 

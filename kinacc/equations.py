@@ -15,18 +15,18 @@ sense with the residual checked (spherical and planar loops have rank 3).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
 
 from .errors import AnalysisError
 from .model import Linkage
+from .record import frozen
 from .screw import lie_screw
 from .tolerances import DEFAULT, Tolerances
 
 
-@dataclass(frozen=True)
+@frozen
 class Constraint:
     """A walk with a prescribed end: ``kind`` is ``"loop"`` or ``"end_effector"``."""
 
@@ -52,7 +52,7 @@ class Constraint:
         return sigma
 
 
-@dataclass(frozen=True)
+@frozen
 class Problem:
     """What the solver solves: the linkage, its constraints, the unknown and driven pairs."""
 
@@ -159,7 +159,7 @@ def _svd_condition(A):
         return np.where(S[:, -1] > 0, S[:, 0] / S[:, -1], np.inf)
 
 
-@dataclass
+@frozen
 class LinearSolution:
     """Solution of ``J_u x = b`` at every sample."""
 

@@ -20,18 +20,18 @@ comparison agrees for O3 of the FANUC).
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
 
 import numpy as np
 
 from .errors import InputError
 from .kinematics import link_poses
+from .record import frozen
 from .screw import point_acceleration, point_velocity
 
 _ORIGIN = re.compile(r"^O(?P<link>[A-Za-z0-9_]+)(?:\+\[(?P<coords>[^\]]*)\])?$")
 
 
-@dataclass(frozen=True)
+@frozen
 class PointSpec:
     """A point fixed in a link.
 
@@ -49,7 +49,7 @@ class PointSpec:
     local: np.ndarray
 
 
-@dataclass(frozen=True)
+@frozen
 class PointMotion:
     """Position, velocity and acceleration of a point at N samples, ground frame."""
 

@@ -13,7 +13,6 @@ the branch chosen at the start is the one followed.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -21,11 +20,12 @@ from .equations import Problem
 from .errors import AnalysisError
 from .kinematics import link_poses, pair_axes, pair_screws, walk_transform
 from .motion import Motion
+from .record import frozen
 from .tolerances import DEFAULT, Tolerances
 from .transform import invert, log_transform
 
 
-@dataclass
+@frozen
 class Prescribed:
     """What the motion prescribes at some instants (all arrays have N rows).
 
@@ -104,7 +104,7 @@ def closure_residual(problem: Problem, q, prescribed: Prescribed):
     return np.linalg.norm(closure_error(problem, q, prescribed) * problem.row_weights(), axis=-1)
 
 
-@dataclass
+@frozen
 class NewtonResult:
     q: np.ndarray        # (n,)
     residual: float      # weighted error norm at q

@@ -24,13 +24,13 @@ import io
 import math
 import os
 import re
-from dataclasses import dataclass
 
 import numpy as np
 
 from .analysis import Result
 from .errors import InputError
 from .model import Linkage
+from .record import frozen
 from .source import suggest
 
 #: Largest CSV accepted (a table of 100,000 rows of ten columns is ~15 MB).
@@ -71,7 +71,7 @@ _UNIT_WORDS = {
 }
 
 
-@dataclass(frozen=True)
+@frozen
 class Column:
     """One acceleration column of an export.
 
@@ -101,7 +101,7 @@ class Column:
     digits: np.ndarray
 
 
-@dataclass(frozen=True)
+@frozen
 class Export:
     """A table read from a CSV export: instants and columns."""
 
@@ -112,7 +112,7 @@ class Export:
     columns: tuple
 
 
-@dataclass(frozen=True)
+@frozen
 class Match:
     """What one column is.
 

@@ -35,7 +35,6 @@ instant and the condition) unless switches are allowed; then it is reported as a
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -43,6 +42,7 @@ from . import wrist
 from .errors import AnalysisError
 from .motion import Branch, Motion
 from .position import prescribe
+from .record import frozen
 from .tolerances import DEFAULT, Tolerances
 
 TWO_PI = 2 * math.pi
@@ -65,7 +65,7 @@ CONDITIONS = {
 }
 
 
-@dataclass(frozen=True)
+@frozen
 class BranchSwitch:
     """The followed path left one branch for another (only with switches allowed).
 

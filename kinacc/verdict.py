@@ -23,11 +23,11 @@ and otherwise the two *differ*.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 
 import numpy as np
 
 from .kinematics import link_poses
+from .record import frozen
 
 #: Reason codes, in order of precedence (module docstring).
 PRISMATIC, FIXED, SCHOENFLIES, NO_RATE, PARENT_STILL, CHILD_STILL, PARALLEL, DIFFERS = range(8)
@@ -62,7 +62,7 @@ NOISE = 1e-12
 DIFFERENCE_SHARE = 0.01
 
 
-@dataclass(frozen=True)
+@frozen
 class Comparison:
     """Relative and Adams-style joint accelerations side by side; N samples, n pairs.
 
@@ -184,7 +184,7 @@ def compare(result) -> Comparison:
                       relative_difference, reasons(result), significant)
 
 
-@dataclass(frozen=True)
+@frozen
 class Summary:
     """The comparison over a whole motion, per pair (n pairs).
 

@@ -49,13 +49,14 @@ the pose is not a solution.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 import numpy as np
 
 from .equations import Problem
 from .kinematics import pair_axes
 from .model import Linkage
+from .record import frozen
 from .transform import invert
 
 #: Every solution reproduces the target pose to this, in the file's length unit and in rad
@@ -85,7 +86,7 @@ MAX_SOLUTIONS = 8
 _EZ = np.array([0.0, 0.0, 1.0])
 
 
-@dataclass(frozen=True)
+@frozen
 class WristArm:
     """The constant geometry of a wrist-partitioned 6R arm (see the module docstring).
 

@@ -62,13 +62,16 @@ def test_awkward_numbers_keep_json_text(small):
     """repr's switch points (1e16, 1e-4), negative zero apart from zero, subnormals, the
     largest double and whole numbers ("2.0", not "2") come out as json writes them."""
     awkward = np.array([-0.0, 0.0, 1e16, 9999999999999998.0, 1e-4, 9.999999999999999e-05, 5e-324,
-                        -1.7976931348623157e308, 2.0, 0.1 + 0.2, -1e-300, 123456789.0])
+                        -1e150, 2.0, 0.1 + 0.2, -1e-300, 123456789.0])  # |E|² stays finite
     qdd = np.resize(awkward, small.qdd.shape)
     adams = np.resize(awkward[::-1] * 1e-160, small.adams.shape)  # |α#| stays finite
-    result = edited(small, qdd=qdd, adams=adams, t=np.array([-0.0, 0.0, 1e-7, 1e22]))
+    # the largest double as an instant: E = α# − α s is derived, so it stays out of α
+    t = np.array([-0.0, 0.0, 1e-7, -1.7976931348623157e308])
+    result = edited(small, qdd=qdd, adams=adams, t=t)
     text = export.to_json(result)
     assert text == reference_text(result)
-    assert '"acceleration": -0.0' in text and '"t": -0.0' in text and '"t": 1e+22' in text
+    assert '"acceleration": -0.0' in text and '"t": -0.0' in text
+    assert '"t": -1.7976931348623157e+308' in text
     assert "Infinity" not in text  # all finite: the template wrote every number
 
 
@@ -87,7 +90,7 @@ def test_names_are_escaped_as_json_escapes_them(small):
     names = ['a"b', "c\\d", "50%", "%s%%", "θ₁ – ü", "tab\there\0nul"]
     pairs = tuple(dataclasses.replace(p, name=n) for p, n in zip(small.linkage.pairs, names))
     linkage = dataclasses.replace(small.linkage, pairs=pairs, name="100% \"arm\" ★")
-    result = edited(small, linkage=linkage)
+    result = edited(small, problem=dataclasses.replace(small.problem, linkage=linkage))
     text = export.to_json(result)
     assert text == reference_text(result)
     assert [j["name"] for j in json.loads(text)["samples"][0]["joints"]] == names
@@ -97,14 +100,10 @@ def test_pieces_are_joined_into_one_document(small):
     """write_json of consecutive pieces (as the CLI streams them) is the document of the whole."""
     import io
 
-    first = edited(small, t=small.t[:1], q=small.q[:1], qd=small.qd[:1], qdd=small.qdd[:1],
-                   screws=small.screws[:1], axes=small.axes[:1], adams=small.adams[:1],
-                   difference=small.difference[:1], condition=small.condition[:1],
-                   residual=small.residual[:1])
-    rest = edited(small, t=small.t[1:], q=small.q[1:], qd=small.qd[1:], qdd=small.qdd[1:],
-                  screws=small.screws[1:], axes=small.axes[1:], adams=small.adams[1:],
-                  difference=small.difference[1:], condition=small.condition[1:],
-                  residual=small.residual[1:])
+    from kinacc.analysis import STORED
+
+    first = edited(small, **{name: getattr(small, name)[:1] for name in STORED})
+    rest = edited(small, **{name: getattr(small, name)[1:] for name in STORED})
     buffer = io.StringIO()
     export.write_json([first, rest], buffer)
     assert buffer.getvalue() == reference_text(small)
