@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from collections import deque
 from dataclasses import field
+from functools import cached_property
 
 import numpy as np
 
@@ -151,7 +152,7 @@ class Linkage:
             return ()
         return self.paths[self.end_effector]
 
-    @property
+    @cached_property
     def length_scale(self) -> float:
         """A characteristic length: the sum of the constant offsets (never below 1e-9).
 
