@@ -132,7 +132,7 @@ def _search(problem: Problem, prescribed: Prescribed, tol: Tolerances,
         if iteration == SEARCH_ITERATIONS or not active.size or not u:
             break
         J = problem.jacobian(pair_screws(linkage, pair_axes(linkage, q)))
-        A = J[:, :, u] * rw[None, :, None] * cw[None, None, :]
+        A = problem.weighted_unknown(J)
         dx = (np.linalg.pinv(A) @ error[..., None])[..., 0]
         size = np.max(np.abs(dx), axis=-1)
         dx *= np.minimum(1.0, SEARCH_STEP_LIMIT / np.where(size > 0, size, 1.0))[:, None]
@@ -141,13 +141,7 @@ def _search(problem: Problem, prescribed: Prescribed, tol: Tolerances,
     found = []
     if converged.size:
         q = Q[converged]
-        if u:
-            J = problem.jacobian(pair_screws(linkage, pair_axes(linkage, q)))
-            S = np.linalg.svd(J[:, :, u] * rw[None, :, None] * cw[None, None, :], compute_uv=False)
-            with np.errstate(divide="ignore"):
-                condition = np.where(S[:, -1] > 0, S[:, 0] / S[:, -1], np.inf)
-        else:
-            condition = np.ones(len(q))
+        condition = problem.conditions(pair_screws(linkage, pair_axes(linkage, q)))
         for row, c in zip(wrap(problem, q), condition):
             if not c <= tol.condition:
                 continue

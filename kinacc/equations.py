@@ -154,7 +154,11 @@ def condition_numbers(A) -> np.ndarray:
 
 
 def _svd_condition(A):
-    S = np.linalg.svd(A, compute_uv=False)
+    return _ratio(np.linalg.svd(A, compute_uv=False))
+
+
+def _ratio(S):
+    """σ_max / σ_min of singular values ``S`` (N, k), in decreasing order; inf where σ_min = 0."""
     with np.errstate(divide="ignore", invalid="ignore"):
         return np.where(S[:, -1] > 0, S[:, 0] / S[:, -1], np.inf)
 
@@ -204,8 +208,7 @@ class RateSystem:
     def _factor_svd(self, tol):
         """Least squares by SVD (rank-deficient loops, chains with fewer than six pairs)."""
         self.U, S, self.Vt = np.linalg.svd(self.A, full_matrices=False)
-        with np.errstate(divide="ignore"):
-            self._condition = np.where(S[:, -1] > 0, S[:, 0] / S[:, -1], np.inf)
+        self._condition = _ratio(S)
         keep = S > S[:, :1] / tol.condition
         self.Sinv = np.where(keep, 1.0 / np.where(keep, S, 1.0), 0.0)
         self.norm_A = S[:, 0]

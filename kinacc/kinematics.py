@@ -62,17 +62,10 @@ def configuration(linkage: Linkage, q):
     frames : ndarray, shape (N, n, 4, 4)
         Axis frames (z along the pair's axis), as :func:`pair_axes`.
     """
-    poses, frames = walk(linkage, q)
-    return poses, np.stack(frames, axis=1)
-
-
-def walk(linkage: Linkage, q):
-    """:func:`configuration` with the axis frames as a list of n stacks (N, 4, 4), one per pair
-    in file order — each contiguous, as the stages that read them prefer."""
     q = np.asarray(q, dtype=float)
     N = q.shape[0]
     poses = {linkage.fixed: np.broadcast_to(np.eye(4), (N, 4, 4))}
-    frames = [None] * q.shape[1]
+    frames = [None] * q.shape[1]      # one contiguous stack per pair, stacked at the end
     for step in linkage.tree_steps:
         pair = linkage.pairs[step.pair]
         if step.sign > 0:
@@ -86,7 +79,7 @@ def walk(linkage: Linkage, q):
             pair = linkage.pairs[j]
             frames[j] = _axis_frame(pair, poses[pair.parent], q[:, j],
                                     fixed=pair.parent == linkage.fixed)
-    return poses, frames
+    return poses, np.stack(frames, axis=1)
 
 
 def times(T, C):
@@ -128,17 +121,19 @@ def pair_screws(linkage: Linkage, frames):
 
     Parameters
     ----------
-    frames : ndarray, shape (N, n, 4, 4), or list of n ndarrays of shape (N, 4, 4)
-        From :func:`pair_axes` or :func:`configuration` (an array), or :func:`walk` (a list).
+    frames : ndarray, shape (N, n, 4, 4)
+        From :func:`pair_axes` or :func:`configuration`.
 
     Returns
     -------
     screws : ndarray, shape (N, n, 6)
+
+    See :func:`screws_at` for the screws at many configurations (it is faster there; this,
+    with fewer numpy calls, where there are few — a Newton iteration's one).
     """
-    if not isinstance(frames, list):
-        frames = [frames[:, j] for j in range(frames.shape[1])]
-    screws = np.empty((frames[0].shape[0], len(frames), 6))
-    for j, (pair, frame) in enumerate(zip(linkage.pairs, frames)):
+    screws = np.empty(frames.shape[:2] + (6,))
+    for j, pair in enumerate(linkage.pairs):
+        frame = frames[:, j]
         s, p = frame[:, :3, 2], frame[:, :3, 3]
         if pair.kind == "P":
             screws[:, j, :3] = 0.0
@@ -207,7 +202,8 @@ def _times_z(pose, kind, q, pitch):
 
 def screws_at(linkage: Linkage, q):
     """The pair screws at configurations ``q`` — :func:`pair_screws` of :func:`configuration`'s
-    frames — from one walk of the spanning tree with poses as structures of arrays.
+    frames — from one walk of the spanning tree with poses as structures of arrays: half the
+    time for stacks of thousands of samples, more numpy calls for one.
 
     A tree step parent → child passes through the pair's axis frame
     ``F = ground2parent · before · Z(q)`` to ``ground2child = F · after``; a reversed step finds
