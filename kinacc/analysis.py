@@ -18,6 +18,7 @@ from __future__ import annotations
 
 from dataclasses import replace
 from functools import cached_property
+from itertools import chain
 
 import numpy as np
 
@@ -362,16 +363,11 @@ def concatenate(results) -> Result:
     else:
         joined = {name: np.empty((total,) + getattr(first, name).shape[1:]) for name in STORED}
         done = 0
-        for piece in _chain(first, results):
+        for piece in chain((first,), results):
             for name in STORED:
                 joined[name][done:done + len(piece.t)] = getattr(piece, name)
             done += len(piece.t)
     return Result(first.problem, first.motion, branch_switches=first.branch_switches, **joined)
-
-
-def _chain(first, rest):
-    yield first
-    yield from rest
 
 
 def _continue_to(problem, motion, grid_t, Q, at, tol):
