@@ -167,7 +167,14 @@ def main():
         print(f"   {name}: {theirs * 1e6:8.1f} µs/sample (kinacc {ours * 1e6:.2f}); "
               f"max |Δq, Δq̇, Δq̈| = {error:.1e} ({verdict}); kinacc is {ratio:.1f}× faster")
 
-    print(f"\n3. whole process (median of {args.rounds}, interleaved)")
+    import kinacc
+
+    source = Path(kinacc.__file__).resolve().parent
+    install = ("an editable install or the checkout itself: setuptools' editable finder adds "
+               "~1 ms per imported module; the README's `pip install .` makes a regular one"
+               if source.is_relative_to(ROOT) else "a regular install")
+    print(f"\n3. whole process (median of {args.rounds}, interleaved); kinacc from {source} "
+          f"({install})")
     timed = whole_process(args.rounds)
     for name, seconds in timed.items():
         print(f"   {seconds * 1e3:7.1f} ms  {name}")
