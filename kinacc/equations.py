@@ -172,10 +172,12 @@ class LinearSolution:
 
 
 class RateSystem:
-    """The weighted matrix ``J_u`` of every sample, factored once by SVD.
+    """The weighted matrix ``J_u`` of every sample, factored once: inverted where it is square
+    (a 6-pair arm), by SVD otherwise (loops of rank < 6, chains of fewer pairs).
 
     The velocity and the acceleration equations share ``J_u`` (``theory.md``: ``J ω = V`` and
-    ``J α = A_R − L``), so one factorisation serves both right-hand sides.
+    ``J α = A_R − L``), so one factorisation serves both right-hand sides. ``singular`` lists
+    the samples whose cond₂ exceeds the limit; :attr:`condition` is computed when read.
 
     Parameters
     ----------
