@@ -49,6 +49,8 @@ TWO_PI = 2 * math.pi
 DEAD = wrist.MAX_SOLUTIONS  # the absorbing "no solution" slot of the transition maps
 #: Slot changes followed one at a time before the prefix scan of all slots takes over.
 LINEAR_CHANGES = 16
+#: The start solution must be this near (rad) to one of the closed form's candidates.
+START_MATCH = 1e-6
 #: Rounding allowance (rad) in :func:`_one_slot`'s proof that the nearest-slot match keeps the
 #: slot: its distances are computed with errors ~1e-15, far below this.
 SLOT_MARGIN = 1e-9
@@ -223,12 +225,10 @@ def follow(arm, motion, t, pose, q0, tol: Tolerances = DEFAULT, allow_switch: bo
         k = int(np.argmax(degenerate))
         raise AnalysisError("singular pose: infinitely many inverse solutions (the wrist centre "
                             "is on axis 1, or on axis 2 or 3)", t=float(t[k]))
-    gaps = _wrapped_distance(cand[0], q0, in_range=False)
-    gaps = np.where(np.isfinite(gaps), gaps, np.inf)
-    s0 = int(np.argmin(gaps))
-    if not gaps[s0] < 1e-6:
+    s0, gap = _start_slot(cand[0], q0)
+    if not gap < START_MATCH:
         raise AnalysisError("the start solution is not among the closed-form solutions "
-                            f"(nearest {gaps[s0]:.3g} rad away)", t=float(t[0]))
+                            f"(nearest {gap:.3g} rad away)", t=float(t[0]))
     N = len(t)
     slots = _slots(cand, s0)
     switches = []
@@ -286,6 +286,15 @@ def _finish(arm, t, Q, pose, q0, chain=None):
     Q = np.unwrap(_verify(arm, t, Q, pose, chain), axis=0)
     Q += 2 * math.pi * np.round((q0 - Q[0]) / (2 * math.pi))
     return Q
+
+
+def _start_slot(first, q0):
+    """The slot of the candidates ``first`` (8, 6) nearest to the start solution ``q0``, and
+    its distance (rad; inf if there is no candidate)."""
+    gaps = _wrapped_distance(first, q0, in_range=False)
+    gaps = np.where(np.isfinite(gaps), gaps, np.inf)
+    s0 = int(np.argmin(gaps))
+    return s0, float(gaps[s0])
 
 
 def _nearest(cand, q, valid):
@@ -438,10 +447,8 @@ def _one_slot(arm, t, pose, q0, tol):
         return None
     R = pose[:, :3, :3]
     first = wrist.assemble(arm, q123[:1], wrist.orientation_solutions(arm, q123[:1], R[:1]))[0]
-    gaps = _wrapped_distance(first, q0, in_range=False)
-    gaps = np.where(np.isfinite(gaps), gaps, np.inf)
-    s0 = int(np.argmin(gaps))
-    if not gaps[s0] < 1e-6:
+    s0, gap = _start_slot(first, q0)
+    if not gap < START_MATCH:
         return None
     k0, w0 = divmod(s0, 2)
     own = q123[:, k0:k0 + 1]
