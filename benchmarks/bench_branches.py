@@ -6,7 +6,7 @@ Reports, for the shipped FANUC-200iB and PUMA 560, the best of ``--repeat`` runs
 
 * ``candidates`` — the closed form alone (all 8 slots, unchecked);
 * ``solve``      — the closed form, every solution checked by forward kinematics against the
-                   pose (1e-9 mm / rad) and Newton-polished where needed (kinacc.wrist.solve);
+                   pose (1e-9 mm / rad) and Newton-polished where needed (kinacc.solve.wrist.solve);
 * ``follow``     — the branch of the file followed through the poses of its motion on a grid
                    of that many samples (closed form at every sample + matching + checks);
 * ``analyse``    — the whole pipeline (positions, rates, accelerations, Adams-style) on the
@@ -30,8 +30,8 @@ sys.path.insert(0, str(ROOT))
 
 from kinacc import wrist  # noqa: E402
 from kinacc.analysis import analyse, problem_for  # noqa: E402
-from kinacc.loader import load  # noqa: E402
-from kinacc.tracking import follow_wrist  # noqa: E402
+from kinacc.input.loader import load  # noqa: E402
+from kinacc.solve.tracking import follow_wrist  # noqa: E402
 
 
 def best_of(repeat, function):

@@ -36,10 +36,10 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
 from kinacc.analysis import CHUNK, analyse, problem_for, rates  # noqa: E402
-from kinacc.catalog import resolve  # noqa: E402
-from kinacc.loader import load  # noqa: E402
-from kinacc.position import prescribe  # noqa: E402
-from kinacc.tracking import follow_wrist  # noqa: E402
+from kinacc.input.catalog import resolve  # noqa: E402
+from kinacc.input.loader import load  # noqa: E402
+from kinacc.solve.position import prescribe  # noqa: E402
+from kinacc.solve.tracking import follow_wrist  # noqa: E402
 
 
 def median_time(function, repeats):
@@ -53,7 +53,7 @@ def median_time(function, repeats):
 
 def pipeline(linkage, motion, samples, repeats):
     """Per-stage and total times (s) for ``samples`` grid instants."""
-    from kinacc.motion import TimeGrid
+    from kinacc.model.motion import TimeGrid
 
     grid = TimeGrid(motion.grid.start, motion.grid.stop, samples - 1)
     t = grid.times()

@@ -22,16 +22,24 @@ from itertools import chain
 
 import numpy as np
 
-from .adams import adams_style, perpendicular_difference
-from .equations import Problem, RateSystem
-from .errors import AnalysisError, InputError
-from .kinematics import screws_at
-from .model import Linkage
-from .motion import Branch, Motion, TimeGrid
-from .position import advance, closure_residual, follow, prescribe, rates_at, solve_start
-from .record import frozen
-from .screw import lie_product
-from .tolerances import DEFAULT, Tolerances
+from .core.errors import AnalysisError, InputError
+from .core.record import frozen
+from .geometry.adams import adams_style, perpendicular_difference
+from .geometry.screw import lie_product
+from .model.linkage import Linkage
+from .model.motion import Branch, Motion, TimeGrid
+from .solve.equations import Problem, RateSystem
+from .solve.kinematics import screws_at
+from .solve.position import (
+    advance,
+    check_reference_closure,
+    closure_residual,
+    follow,
+    prescribe,
+    rates_at,
+    solve_start,
+)
+from .solve.tolerances import DEFAULT, Tolerances
 
 #: Samples per batch of the motion evaluation, the wrist closed form and the rates stage, and per
 #: piece yielded by :func:`analyse_chunks`: ~4.5 kB × 10,000 ≈ 45 MB of working memory, small
@@ -61,7 +69,7 @@ class Result:
         Unit pair screws in the ground frame.
     adams : ndarray, shape (N, n, 3)
         Adams-style vectors ``α#``.
-    branch_switches : tuple of kinacc.tracking.BranchSwitch
+    branch_switches : tuple of kinacc.solve.tracking.BranchSwitch
         Where the followed path passed from one branch to another (only when allowed).
     axes : ndarray, shape (N, n, 3)
         (derived) Unit vector of each pair's axis (the sliding direction for P pairs).
@@ -125,6 +133,34 @@ class Result:
         return np.linalg.norm(self.adams, axis=-1)
 
 
+def load(source: str):
+    """Read a linkage file: a path, or the name of a shipped example (``fanuc``, ``four-bar``,
+    a file stem of ``kinacc examples``), as the command line accepts it.
+
+    The first stage of the pipeline: :func:`kinacc.input.catalog.resolve` finds the file,
+    :func:`kinacc.input.loader.load` builds the model from it, and a linkage drawn in the
+    ``pairs:`` form is checked to close in its drawing
+    (:func:`kinacc.solve.position.check_reference_closure`).
+
+    Returns
+    -------
+    linkage : Linkage
+    motion : Motion
+
+    Raises
+    ------
+    InputError
+        An unknown name, an unreadable file, anything wrong in it (with file, line and key).
+    """
+    from .input import loader
+    from .input.catalog import resolve
+
+    linkage, motion = loader.load(resolve(source))
+    if linkage.reference is not None:
+        check_reference_closure(linkage, dict(enumerate(linkage.reference)))
+    return linkage, motion
+
+
 def problem_for(linkage: Linkage, motion: Motion) -> Problem:
     """The equations that ``motion`` poses for ``linkage``."""
     return Problem.build(linkage, motion.inputs.keys(), motion.pose is not None)
@@ -135,14 +171,14 @@ def start_configuration(problem: Problem, branch: Branch, prescribed_start, tol=
 
     With ``branch.near`` (pair index → value) only, Newton starts there (pairs it does not
     name start at 0) — no enumeration needed. Otherwise every solution is enumerated and the
-    one ``branch`` names is taken (:func:`kinacc.branch.select`).
+    one ``branch`` names is taken (:func:`kinacc.solve.branch.select`).
     """
     if branch.near and branch.index is None and branch.name is None:
         q_near = np.zeros(len(problem.linkage.pairs))
         for index, value in branch.near.items():
             q_near[index] = value
         return solve_start(problem, q_near, prescribed_start, tol)
-    from .branch import enumerate_solutions, select
+    from .solve.branch import enumerate_solutions, select
 
     solutions = enumerate_solutions(problem, prescribed_start, tol)
     try:
@@ -152,10 +188,10 @@ def start_configuration(problem: Problem, branch: Branch, prescribed_start, tol=
 
 
 def checked_start(problem: Problem, motion: Motion, branch: Branch, prescribed_start, tol=DEFAULT):
-    """:func:`start_configuration`, then the mobility check there (:mod:`kinacc.mobility`);
+    """:func:`start_configuration`, then the mobility check there (:mod:`kinacc.solve.mobility`);
     a start that cannot be assembled is explained (wrong inputs → InputError, else the instant
     and the input values)."""
-    from .mobility import check_count, check_mobility, unassembled
+    from .solve.mobility import check_count, check_mobility, unassembled
 
     guess = np.zeros(len(problem.linkage.pairs))
     for index, value in branch.near.items():
@@ -189,7 +225,7 @@ def analyse(linkage: Linkage, motion: Motion, at=None, intervals: int | None = N
     allow_branch_switch : bool
         Wrist-partitioned arms: where the motion passes from the branch to another (through a
         singular configuration), continue and report it in ``Result.branch_switches`` instead
-        of stopping (:mod:`kinacc.tracking`).
+        of stopping (:mod:`kinacc.solve.tracking`).
 
     Returns
     -------
@@ -204,6 +240,56 @@ def analyse(linkage: Linkage, motion: Motion, at=None, intervals: int | None = N
     """
     return concatenate(analyse_chunks(linkage, motion, at, intervals, branch, tol, progress=progress,
                                       allow_branch_switch=allow_branch_switch))
+
+
+def branches(linkage: Linkage, motion: Motion, at=None) -> dict:
+    """Every solution of the position equations at instant ``at`` (default: the motion's
+    start), and which of them the file's branch, followed from the start, is in there
+    (``kinacc branches``).
+
+    Returns
+    -------
+    dict
+        ``{"linkage", "t", "complete", "method", "selected", "pairs", "solutions": [{"index",
+        "name", "positions", "condition_number"}]}``; ``selected`` is an index or None.
+    """
+    t = motion.grid.start if at is None else float(at)
+    if not motion.grid.contains(t):
+        raise InputError(f"--at {t:g} is outside the motion's time range "
+                         f"[{motion.grid.start:g}, {motion.grid.stop:g}] s")
+    from .solve.branch import enumerate_solutions, selected_index
+    from .solve.mobility import check_count, check_mobility, unassembled
+
+    problem = problem_for(linkage, motion)
+    here = prescribe(problem, motion, [t])
+    guess = np.zeros(len(linkage.pairs))
+    for index, value in motion.branch.near.items():
+        guess[index] = value
+    check_count(problem, here, guess, motion)
+    solutions = enumerate_solutions(problem, here)
+    if not solutions.items and linkage.is_closed:
+        unassembled(problem, here, guess, AnalysisError("no solution", t=t), motion)
+    if solutions.items:
+        check_mobility(problem, solutions.items[0].q, here, motion, guess)
+    selected, note = None, None
+    try:
+        followed = analyse(linkage, motion, at=[t])
+        selected = selected_index(problem, solutions, followed.q[0])
+    except AnalysisError as error:
+        note = f"the file's branch cannot be followed to t = {t:g}: {error.message}"
+    return {
+        "linkage": linkage.name,
+        "t": t,
+        "complete": solutions.complete,
+        "method": solutions.method,
+        "selected": selected,
+        "note": note,
+        "pairs": [p.name for p in linkage.pairs],
+        "driven": [linkage.pairs[i].name for i in problem.known],
+        "solutions": [{"index": k, "name": s.name, "positions": [float(x) for x in s.q],
+                       "condition_number": float(s.condition)}
+                      for k, s in enumerate(solutions.items)],
+    }
 
 
 class Pieces:
@@ -291,7 +377,7 @@ def positions(problem: Problem, motion: Motion, at=None, intervals: int | None =
     -------
     t : ndarray, shape (N,)
     Q : ndarray, shape (N, n)
-    switches : tuple of kinacc.tracking.BranchSwitch
+    switches : tuple of kinacc.solve.tracking.BranchSwitch
     """
     grid = motion.grid if intervals is None else TimeGrid(motion.grid.start, motion.grid.stop, intervals)
     branch = branch or motion.branch
@@ -305,7 +391,7 @@ def positions(problem: Problem, motion: Motion, at=None, intervals: int | None =
         # follow the branch along the grid only as far as the last requested instant
         last = int(np.searchsorted(times, at[-1], side="right"))
         times = times[:max(last, 1)]
-    from .tracking import follow_wrist
+    from .solve.tracking import follow_wrist
 
     # wrist-partitioned arms: every inverse solution in closed form, the branch matched along
     tracked = follow_wrist(problem, motion, times, at, branch, tol, allow_branch_switch,
@@ -319,7 +405,7 @@ def positions(problem: Problem, motion: Motion, at=None, intervals: int | None =
 
 
 def _follow_in_chunks(problem, motion, times, branch, tol, chunk, progress=None):
-    """:func:`~kinacc.position.follow` along ``times``, the motion evaluated ``chunk`` instants
+    """:func:`~kinacc.solve.position.follow` along ``times``, the motion evaluated ``chunk`` instants
     at a time; each piece starts from the last solution of the one before (the same
     computation as one piece: ``follow`` restarts from that solution and its rates)."""
     Q = np.empty((len(times), len(problem.linkage.pairs)))

@@ -13,7 +13,7 @@ import click
 from . import __version__
 
 FORMATS = ("table", "json", "csv")
-from .limits import MAX_INTERVALS, check_intervals  # noqa: E402  (light: errors only)
+from .input.limits import MAX_INTERVALS, check_intervals  # noqa: E402  (light: errors only)
 
 EPILOG_SOLVE = """\b
 Examples:
@@ -36,6 +36,8 @@ Examples:
 EPILOG_EXAMPLES = """\b
 Examples:
   kinacc examples
+  kinacc examples fanuc
+  kinacc examples four-bar --show > my-linkage.yaml
   kinacc compare four-bar
 """
 
@@ -65,8 +67,8 @@ def analysis_options(command):
 
 
 def parse_branch(text):
-    """``--branch`` value → :class:`~kinacc.motion.Branch` (an integer is an index)."""
-    from .motion import Branch
+    """``--branch`` value → :class:`~kinacc.model.motion.Branch` (an integer is an index)."""
+    from .model.motion import Branch
 
     if text is None:
         return None
@@ -222,12 +224,11 @@ def check(linkage, samples, fmt, intervals):
     of the Adams-style acceleration. Exit status 1 if any check fails."""
     with errors_to_status():
         check_intervals(intervals)
-        from .catalog import resolve
-        from .check import DEFAULT_SAMPLES, verify
-        from .loader import load
+        from .analysis import load
         from .report import checks
+        from .verify.check import DEFAULT_SAMPLES, verify
 
-        verification = verify(*load(resolve(linkage)), intervals=intervals,
+        verification = verify(*load(linkage), intervals=intervals,
                               samples=samples or DEFAULT_SAMPLES)
         if fmt == "json":
             sys.stdout.write(checks.to_json(verification))
@@ -281,14 +282,12 @@ def reconcile(linkage, export, columns, unit, time_column, slack, fmt, intervals
     and print the relative values at the same instants."""
     with errors_to_status():
         check_intervals(intervals)
-        from .analysis import analyse
-        from .catalog import resolve
-        from .loader import load
-        from .reconcile import DEFAULT_SLACK, check_times, read_export
-        from .reconcile import reconcile as classify
+        from .analysis import analyse, load
         from .report import reconciliation
+        from .verify.reconcile import DEFAULT_SLACK, check_times, read_export
+        from .verify.reconcile import reconcile as classify
 
-        model, motion = load(resolve(linkage))
+        model, motion = load(linkage)
         table = read_export(export, model, columns, unit, time_column)
         check_times(table, motion.grid)
         result = analyse(model, motion, at=table.t, intervals=intervals)
@@ -318,11 +317,10 @@ Examples:
 def branches(linkage, at, fmt):
     """Every solution of the position equations at an instant; the followed one is marked."""
     with errors_to_status():
-        from .branch_report import branch_listing
-        from .catalog import resolve
-        from .loader import load
+        from .analysis import branches as branch_listing
+        from .analysis import load
 
-        listing = branch_listing(*load(resolve(linkage)), at=at)
+        listing = branch_listing(*load(linkage), at=at)
         if fmt == "json":
             import json
 
@@ -334,23 +332,31 @@ def branches(linkage, at, fmt):
 
 
 @main.command(epilog=EPILOG_EXAMPLES)
-def examples():
-    """List the shipped linkages (use the NAME with solve or compare)."""
+@click.argument("name", metavar="[NAME]", required=False)
+@click.option("--show", is_flag=True,
+              help="Print the example's file, to copy and start from (needs NAME).")
+def examples(name, show):
+    """List the shipped linkages (use the NAME with solve or compare); with NAME, that
+    example's description and file."""
     with errors_to_status():
-        from .catalog import ALIASES, shipped
-        from .source import read_document
+        from .input.catalog import describe, example, shipped
 
-        aliases = {stem: alias for alias, stem in ALIASES.items()}
-        for stem, path in shipped().items():
-            description = ""
-            try:
-                root = read_document(str(path)).mapping()
-                if "description" in root:
-                    description = str(root["description"].scalar())
-            except Exception:  # a broken shipped file must not hide the others
-                description = "(unreadable)"
-            alias = f" ({aliases[stem]})" if stem in aliases else ""
-            click.echo(f"{stem}{alias}: {description}")
+        if name is None:
+            if show:
+                raise click.UsageError("--show needs the NAME of an example, e.g. "
+                                       "'kinacc examples fanuc --show'")
+            for stem, path in shipped().items():
+                click.echo(describe(stem, path))
+            return
+        path = example(name)
+        if show:
+            with open(path, "rb") as handle:
+                sys.stdout.buffer.write(handle.read())
+            return
+        stem = os.path.splitext(os.path.basename(path))[0]
+        click.echo(describe(stem, path))
+        click.echo(f"file: {path}")
+        click.echo(f"start from a copy: kinacc examples {name} --show > my-linkage.yaml")
 
 
 class errors_to_status:
@@ -372,7 +378,7 @@ class errors_to_status:
 
     def __exit__(self, kind, error, traceback):
         self._warnings.__exit__(None, None, None)
-        from .errors import KinaccError
+        from .core.errors import KinaccError
 
         if error is None or isinstance(error, (click.exceptions.Exit, click.ClickException,
                                                click.exceptions.Abort, SystemExit)):

@@ -7,8 +7,8 @@ import pathlib
 
 import pytest
 
-from kinacc.catalog import linkage_dir
-from kinacc.loader import load
+from kinacc.input.catalog import linkage_dir
+from kinacc.input.loader import load
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 

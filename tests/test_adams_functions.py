@@ -21,11 +21,11 @@ import pytest
 from click.testing import CliRunner
 
 from kinacc.analysis import analyse
-from kinacc.check import first_derivative
 from kinacc.cli import main
-from kinacc.kinematics import link_poses
+from kinacc.geometry.transform import invert
 from kinacc.report.adams_functions import adams_expressions, marker_names
-from kinacc.transform import invert
+from kinacc.solve.kinematics import link_poses
+from kinacc.verify.check import first_derivative
 from tests.test_reference import FANUC, FANUC_T, FOUR_BAR, FOUR_BAR_T
 
 H = 1e-3  # Richardson remainder h⁴|f⁽⁵⁾|/30 ~ 1e-13; rounding 1.5 eps/h ~ 1e-12 rad/s²
@@ -105,7 +105,7 @@ def test_ground_derivative_components_differ_where_E_does(fanuc):
 def test_marker_names_and_prismatic_pairs(tmp_path):
     assert marker_names("1-2") == ("I_1_2", "J_1_2")
     assert marker_names("base-arm") == ("I_base_arm", "J_base_arm")
-    from kinacc.loader import load
+    from kinacc.input.loader import load
     from tests.conftest import write
     from tests.test_identities import SCARA
 

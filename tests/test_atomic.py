@@ -1,4 +1,4 @@
-"""Nothing half-written: kinacc.atomic and the --output option of solve and compare."""
+"""Nothing half-written: kinacc.report.atomic and the --output option of solve and compare."""
 
 from __future__ import annotations
 
@@ -10,9 +10,9 @@ import pytest
 from click.testing import CliRunner
 
 from kinacc import analysis
-from kinacc.atomic import atomic_write, check_output_path
 from kinacc.cli import main
-from kinacc.errors import AnalysisError, InputError
+from kinacc.core.errors import AnalysisError, InputError
+from kinacc.report.atomic import atomic_write, check_output_path
 from tests.test_corpus import CORPUS
 
 AS_ROOT = hasattr(os, "geteuid") and os.geteuid() == 0
@@ -238,7 +238,7 @@ def test_an_unusable_output_path_is_refused_before_the_analysis(tmp_path, monkey
         raise AssertionError("the analysis ran")
 
     monkeypatch.setattr(analysis, "analyse_chunks", must_not_run)
-    monkeypatch.setattr("kinacc.loader.load", must_not_run)
+    monkeypatch.setattr("kinacc.input.loader.load", must_not_run)
     for path, fragment in ((tmp_path / "missing" / "out.json", "does not exist"),
                            (tmp_path, "is a directory")):
         result = CliRunner().invoke(main, ["solve", "fanuc", "--output", str(path)])

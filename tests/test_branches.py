@@ -1,6 +1,6 @@
-"""Choosing, listing and following branches (kinacc.branch, kinacc.tracking, the CLI).
+"""Choosing, listing and following branches (kinacc.solve.branch, kinacc.solve.tracking, the CLI).
 
-Independent sources: the Newton continuation of kinacc.position (for wrist arms the pipeline
+Independent sources: the Newton continuation of kinacc.solve.position (for wrist arms the pipeline
 follows the closed form instead), the general forward kinematics, and motions built so that
 the singular instant is known exactly.
 """
@@ -14,17 +14,17 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from kinacc import wrist
 from kinacc.analysis import analyse, problem_for
-from kinacc.branch import enumerate_solutions
-from kinacc.catalog import linkage_dir
 from kinacc.cli import main
-from kinacc.errors import AnalysisError
-from kinacc.kinematics import walk_transform
-from kinacc.loader import load
-from kinacc.motion import Branch
-from kinacc.position import follow, prescribe
-from kinacc.transform import rotation_vector
+from kinacc.core.errors import AnalysisError
+from kinacc.geometry.transform import rotation_vector
+from kinacc.input.catalog import linkage_dir
+from kinacc.input.loader import load
+from kinacc.model.motion import Branch
+from kinacc.solve import wrist
+from kinacc.solve.branch import enumerate_solutions
+from kinacc.solve.kinematics import walk_transform
+from kinacc.solve.position import follow, prescribe
 from tests.conftest import FANUC_DH_ROWS, PUMA_DH_ROWS, write
 
 PUMA_ROWS = PUMA_DH_ROWS
@@ -177,7 +177,7 @@ def test_coarse_grid_is_refined_not_jumped(fanuc):
     """Three intervals over the FANUC circle, where the pairs move further per interval than
     the extrapolation allows: the matching subdivides them and lands on the same branch as
     the fine grid."""
-    from kinacc.tolerances import DEFAULT
+    from kinacc.solve.tolerances import DEFAULT
 
     linkage, motion = fanuc
     fine = analyse(linkage, motion, at=[3.6])
@@ -308,7 +308,7 @@ def test_general_routes_follow_like_newton(tmp_path, route, seed, followed):
     """Arms of the other two routes (the quartic's slots come in eigenvalue order): every
     branch the closed form follows, Newton continuation follows alike; where the closed form
     says a branch ends, Newton cannot follow it either."""
-    from kinacc.errors import AnalysisError
+    from kinacc.core.errors import AnalysisError
     from tests.test_wrist import GENERIC, MEETING_12
 
     linkage, motion = _moving_arm(tmp_path, GENERIC if route == "quartic" else MEETING_12, seed)
@@ -334,7 +334,7 @@ def test_general_routes_follow_like_newton(tmp_path, route, seed, followed):
 def test_one_slot_path_is_the_all_candidates_path_to_the_last_bit(request, which, monkeypatch):
     """Every branch, whole motion: the shortcut (followed slot and its wrist partner only)
     against the matching over all eight candidates — the same arithmetic, so bit for bit."""
-    from kinacc import tracking
+    from kinacc.solve import tracking
 
     linkage, motion = request.getfixturevalue(which)
     problem = problem_for(linkage, motion)
@@ -360,7 +360,7 @@ def test_one_slot_path_is_the_all_candidates_path_to_the_last_bit(request, which
 def test_one_slot_declines_where_a_branch_meets_another(tmp_path):
     """A motion through θ5 = 0 (the wrist roots meet): the shortcut cannot prove the path and
     leaves the decision to the matching over all candidates, which stops there."""
-    from kinacc import tracking
+    from kinacc.solve import tracking
 
     linkage, motion = load(write(tmp_path, THROUGH_WRIST))
     problem = problem_for(linkage, motion)

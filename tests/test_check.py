@@ -16,11 +16,17 @@ import pytest
 from click.testing import CliRunner
 
 import kinacc.analysis as analysis
-from kinacc.catalog import linkage_dir
-from kinacc.check import (DEFAULT_SAMPLES, STEP_FRACTION, first_derivative, second_derivative,
-                          verify, _vee)
 from kinacc.cli import main
-from kinacc.transform import rotation_about_axis
+from kinacc.geometry.transform import rotation_about_axis
+from kinacc.input.catalog import linkage_dir
+from kinacc.verify.check import (
+    DEFAULT_SAMPLES,
+    STEP_FRACTION,
+    _vee,
+    first_derivative,
+    second_derivative,
+    verify,
+)
 from tests.conftest import SCARA_HEAD, write
 
 SHIPPED = sorted(linkage_dir().glob("*.yaml"))
@@ -223,7 +229,7 @@ def test_angular_velocity_and_acceleration_from_rotation_matrices():
 
 def test_time_scale_bounds_the_step(four_bar):
     """τ is the least of the duration, S_v/S_a and 1/max angular rate (module docstring)."""
-    from kinacc.check import time_scale
+    from kinacc.verify.check import time_scale
 
     linkage, motion = four_bar
     result = analysis.analyse(linkage, motion)

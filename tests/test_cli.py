@@ -133,7 +133,8 @@ def test_branches_marks_the_followed_solution():
 
 
 def test_intervals_ceiling_is_the_loaders():
-    from kinacc import cli, limits, loader
+    from kinacc import cli
+    from kinacc.input import limits, loader
 
     assert cli.MAX_INTERVALS == loader.MAX_INTERVALS == limits.MAX_INTERVALS
     for command in ("solve", "compare", "check", "reconcile"):

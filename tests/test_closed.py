@@ -12,16 +12,16 @@ import pytest
 from click.testing import CliRunner
 
 from kinacc.analysis import analyse
-from kinacc.branch import _search, enumerate_solutions
-from kinacc.catalog import linkage_dir
 from kinacc.cli import main
-from kinacc.closed_forms import raw_assemblies
-from kinacc.equations import Problem
-from kinacc.kinematics import pair_axes
-from kinacc.loader import load
-from kinacc.motion import Branch
-from kinacc.position import Prescribed, closure_error
-from kinacc.tolerances import DEFAULT
+from kinacc.input.catalog import linkage_dir
+from kinacc.input.loader import load
+from kinacc.model.motion import Branch
+from kinacc.solve.branch import _search, enumerate_solutions
+from kinacc.solve.closed_forms import raw_assemblies
+from kinacc.solve.equations import Problem
+from kinacc.solve.kinematics import pair_axes
+from kinacc.solve.position import Prescribed, closure_error
+from kinacc.solve.tolerances import DEFAULT
 from tests.conftest import write
 
 PLANAR = ["planar-four-bar", "slider-crank", "six-bar"]
@@ -145,7 +145,7 @@ def test_bennett_relation():
 def test_the_shipped_closed_examples_have_mobility_one(motion_result):
     """n − rank of the loop equations is 1 along the motion (Bennett: 4 − 3 although
     Grübler–Kutzbach counts 6·3 − 5·4 = −2)."""
-    from kinacc.mobility import numeric_rank, weighted_jacobian
+    from kinacc.solve.mobility import numeric_rank, weighted_jacobian
 
     _, result = motion_result
     linkage = result.linkage
@@ -367,7 +367,7 @@ def test_slider_crank_assemblies_are_reflections_of_the_rod():
     linkage, motion = shipped("slider-crank")
     for t in (0.0, 0.2, 0.55, 0.9):
         problem = Problem.build(linkage, motion.inputs.keys(), with_pose=False)
-        from kinacc.position import prescribe
+        from kinacc.solve.position import prescribe
 
         solutions = enumerate_solutions(problem, prescribe(problem, motion, [t]))
         assert len(solutions.items) == 2

@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 
 from kinacc.analysis import analyse
-from kinacc.catalog import resolve
-from kinacc.equations import EXACT_CONDITION, condition_numbers
-from kinacc.loader import load
+from kinacc.input.catalog import resolve
+from kinacc.input.loader import load
+from kinacc.solve.equations import EXACT_CONDITION, condition_numbers
 
 
 def _svd_condition(result):
@@ -56,9 +56,9 @@ def test_ill_conditioned_stacks_are_exact():
 def test_singular_arm_configuration_is_judged_on_the_exact_condition(tmp_path):
     """A wrist singularity (θ5 = 0 on the whole motion: axes 4 and 6 aligned) is singular by
     the exact cond₂, so the analysis stops with the condition it found, above the limit."""
-    from kinacc.errors import AnalysisError
-    from kinacc.equations import Problem, RateSystem
-    from kinacc.kinematics import configuration, pair_screws
+    from kinacc.core.errors import AnalysisError
+    from kinacc.solve.equations import Problem, RateSystem
+    from kinacc.solve.kinematics import configuration, pair_screws
 
     linkage, motion = load(resolve("fanuc"))
     problem = Problem.build(linkage, (), True)

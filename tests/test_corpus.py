@@ -348,7 +348,7 @@ def test_forbidden_expressions_are_refused_before_evaluation(case, monkeypatch):
     import builtins
 
     from kinacc import analysis
-    from kinacc.expr import Expression
+    from kinacc.model.expression import Expression
 
     def must_not_run(*args, **kwargs):
         raise AssertionError("ran")
@@ -393,7 +393,7 @@ def test_an_oversized_exponent_is_refused_without_being_computed(monkeypatch):
     """9**9**9: the inner 9**9 is folded, the outer power is refused before numpy sees it."""
     import numpy as np
 
-    from kinacc.expr import MAX_EXPONENT
+    from kinacc.model.expression import MAX_EXPONENT
 
     real_power = np.power
     exponents = []

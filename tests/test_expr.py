@@ -1,4 +1,4 @@
-"""Tests of kinacc.expr: safe parsing, exact jets, rejections and evaluation errors."""
+"""Tests of kinacc.model.expression: safe parsing, exact jets, rejections and evaluation errors."""
 
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from kinacc.expr import (
+from kinacc.model.expression import (
     FUNCTIONS,
     MAX_DEPTH,
     MAX_LENGTH,

@@ -18,8 +18,8 @@ import numpy as np
 import pytest
 
 from kinacc.analysis import analyse
-from kinacc.catalog import linkage_dir
-from kinacc.loader import load
+from kinacc.input.catalog import linkage_dir
+from kinacc.input.loader import load
 
 H = 1e-3
 #: The closed examples (besides the spherical four-bar fixture), by file stem.

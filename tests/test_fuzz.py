@@ -26,9 +26,9 @@ from click.testing import CliRunner
 from hypothesis import HealthCheck, assume, event, given, settings
 from hypothesis import strategies as st
 
-from kinacc.catalog import linkage_dir
 from kinacc.cli import main
-from kinacc.expr import ExpressionError, parse_expression
+from kinacc.input.catalog import linkage_dir
+from kinacc.model.expression import ExpressionError, parse_expression
 from tests.test_expr import TREES, _closure, _reference, _text
 
 BASES = {name: (linkage_dir() / f"{name}.yaml").read_text(encoding="utf-8")

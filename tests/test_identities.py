@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from kinacc.analysis import analyse
-from kinacc.loader import load
+from kinacc.input.loader import load
 from tests.conftest import SCARA_HEAD, write
 
 

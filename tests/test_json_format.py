@@ -17,10 +17,10 @@ import pytest
 from click.testing import CliRunner
 
 from kinacc.analysis import analyse
-from kinacc.catalog import linkage_dir, resolve, shipped
 from kinacc.cli import main
-from kinacc.loader import load
-from kinacc.points import parse_points
+from kinacc.derive.points import parse_points
+from kinacc.input.catalog import linkage_dir, resolve, shipped
+from kinacc.input.loader import load
 from kinacc.report import export
 
 

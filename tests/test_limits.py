@@ -16,12 +16,20 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from kinacc import analysis, source
-from kinacc.analysis import analyse, analyse_chunks, concatenate, positions, problem_for, rates
-from kinacc.catalog import linkage_dir
+from kinacc import analysis
+from kinacc.analysis import (
+    analyse,
+    analyse_chunks,
+    concatenate,
+    positions,
+    problem_for,
+    rates,
+)
 from kinacc.cli import main
-from kinacc.errors import InputError
-from kinacc.loader import MAX_INTERVALS, build, load
+from kinacc.core.errors import InputError
+from kinacc.input import source
+from kinacc.input.catalog import linkage_dir
+from kinacc.input.loader import MAX_INTERVALS, build, load
 from kinacc.report import export
 from tests.conftest import write
 
@@ -222,7 +230,7 @@ def test_absurd_dimensions_end_in_one_clean_line(tmp_path):
     import subprocess
     import sys
 
-    from kinacc.catalog import linkage_dir
+    from kinacc.input.catalog import linkage_dir
 
     text = (linkage_dir() / "spherical-four-bar.yaml").read_text(encoding="utf-8")
     path = tmp_path / "big.yaml"

@@ -7,8 +7,8 @@ import math
 import pytest
 from click.testing import CliRunner
 
-from kinacc.catalog import linkage_dir
 from kinacc.cli import main
+from kinacc.input.catalog import linkage_dir
 from tests.conftest import write
 
 FANUC = (linkage_dir() / "fanuc-200ib.yaml").read_text(encoding="utf-8")
@@ -112,7 +112,7 @@ def test_unreachable_pose_is_an_analysis_failure(tmp_path):
 def test_a_whole_number_beyond_int64_in_a_motion_is_read_as_a_number(tmp_path):
     """YAML reads 1947111321950560360698936123457536 as a Python int that numpy cannot hold
     (np.isfinite raised TypeError: an internal error); it is a finite double like 1.947e36."""
-    from kinacc.loader import load
+    from kinacc.input.loader import load
 
     text = (linkage_dir() / "spherical-four-bar.yaml").read_text(encoding="utf-8")
     big = text.replace("3-4: 2*pi*t rad", "3-4: 1947111321950560360698936123457536")

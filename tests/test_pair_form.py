@@ -15,10 +15,11 @@ from hypothesis import strategies as st
 
 from kinacc.analysis import analyse
 from kinacc.cli import main
-from kinacc.errors import InputError
-from kinacc.loader import load
-from kinacc.model import Linkage, Pair
-from kinacc.pair_form import axis_frame, check_reference_closure
+from kinacc.core.errors import InputError
+from kinacc.input.loader import load
+from kinacc.input.pair_form import axis_frame
+from kinacc.solve.position import check_reference_closure
+from kinacc.model.linkage import Linkage, Pair
 from tests.conftest import ROOT, write
 
 # A planar four-bar, 40/120/80 on 100 mm (the shipped one without the positions).

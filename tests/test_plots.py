@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from kinacc.catalog import shipped
 from kinacc.cli import main
-from kinacc.loader import load
+from kinacc.input.catalog import shipped
+from kinacc.input.loader import load
 
 EXAMPLES = sorted(shipped())
 

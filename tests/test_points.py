@@ -11,8 +11,8 @@ from click.testing import CliRunner
 
 from kinacc.analysis import analyse
 from kinacc.cli import main
-from kinacc.errors import InputError
-from kinacc.points import parse_points, point_motions
+from kinacc.core.errors import InputError
+from kinacc.derive.points import parse_points, point_motions
 
 # Five-point central differences, error O(h⁴): ~(h Ω)⁴/30 relative for a motion whose fastest
 # frequency is Ω, plus the rounding of solved positions (≲ 1e-13 of ~700 mm) amplified by

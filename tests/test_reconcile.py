@@ -20,7 +20,7 @@ from click.testing import CliRunner
 
 from kinacc.analysis import analyse
 from kinacc.cli import main
-from kinacc.reconcile import check_times, last_digit, read_export, reconcile
+from kinacc.verify.reconcile import check_times, last_digit, read_export, reconcile
 from tests.conftest import ROOT
 
 DATA = ROOT / "tests" / "data"

@@ -1,4 +1,4 @@
-"""kinacc.record.frozen behaves as @dataclass(frozen=True), which it replaces for start-up time.
+"""kinacc.core.record.frozen behaves as @dataclass(frozen=True), which it replaces for start-up time.
 
 Each test builds the same class both ways and compares what a user of the class can see.
 """
@@ -10,7 +10,7 @@ from dataclasses import FrozenInstanceError, dataclass, field
 
 import pytest
 
-from kinacc.record import frozen
+from kinacc.core.record import frozen
 
 
 def both(body, **options):
@@ -173,7 +173,7 @@ def test_a_class_without_docstring_is_described_by_its_fields_without_tokenize()
     import subprocess
     import sys
 
-    code = ("import tokenize\nfrom kinacc.record import frozen\n"
+    code = ("import tokenize\nfrom kinacc.core.record import frozen\n"
             "@frozen\nclass Bare:\n    q: float\n    n: int = 0\n"
             "print(Bare.__doc__, Bare(1.0), tokenize._compile.cache_info().currsize)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)

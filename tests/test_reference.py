@@ -91,8 +91,8 @@ def test_fanuc_point_acceleration_of_O3_is_tool_independent(fanuc):
     """Point accelerations are not affected by the Adams default: a_O3 from the link's reduced
     acceleration equals the second finite difference of the O3 trajectory."""
     from kinacc.analysis import analyse
-    from kinacc.kinematics import link_poses
-    from kinacc.screw import point_acceleration
+    from kinacc.geometry.screw import point_acceleration
+    from kinacc.solve.kinematics import link_poses
 
     linkage, motion = fanuc
     h = 1e-3

@@ -69,7 +69,7 @@ def test_compare_table_numbers_are_the_reference_values():
 
 
 def test_summary_table_matches_the_library(fanuc):
-    from kinacc import verdict
+    from kinacc.derive import verdict
 
     result = run("compare", "fanuc")
     assert result.exit_code == 0, result.output

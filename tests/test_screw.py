@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from kinacc.screw import cross, lie_product, lie_screw
+from kinacc.geometry.screw import cross, lie_product, lie_screw
 
 
 def test_lie_product_is_its_definition():
@@ -42,9 +42,9 @@ def test_screws_from_the_structure_of_arrays_walk_are_the_matrix_walks():
     4 × 4 frames, at random configurations of every shipped linkage: serial arms, loops with
     reversed tree steps and chords, a prismatic pair. The same products in another order:
     1e-13 (of 1 and of the length scale) is ~100 ulps."""
-    from kinacc.catalog import resolve
-    from kinacc.kinematics import configuration, pair_screws, screws_at
-    from kinacc.loader import load
+    from kinacc.input.catalog import resolve
+    from kinacc.input.loader import load
+    from kinacc.solve.kinematics import configuration, pair_screws, screws_at
 
     rng = np.random.default_rng(4)
     for name in ("fanuc", "puma560", "planar-four-bar", "spherical-four-bar", "slider-crank",
@@ -60,8 +60,8 @@ def test_screws_from_the_structure_of_arrays_walk_are_the_matrix_walks():
 def test_helical_screw_from_the_walk(tmp_path):
     """An H pair of pitch h: (s ; h s + p × s), and its slide h q along the axis moves the
     pairs after it — against the matrix walk."""
-    from kinacc.kinematics import configuration, pair_screws, screws_at
-    from kinacc.loader import load
+    from kinacc.input.loader import load
+    from kinacc.solve.kinematics import configuration, pair_screws, screws_at
     from tests.conftest import write
 
     path = write(tmp_path, """

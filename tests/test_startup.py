@@ -16,7 +16,7 @@ HEAVY = ("matplotlib", "scipy", "sympy", "rich", "pandas", "IPython")
 #: Lighter modules a JSON or CSV run does without (each costs 1-3 ms of a ~200 ms process):
 #: the table renderers, pathlib (names resolve with os.path), the json package (the writer
 #: uses json's C string escaper only) and unicodedata (control characters by regex).
-LAZY = ("kinacc.report.table", "kinacc.verdict", "kinacc.report.adams_functions", "pathlib",
+LAZY = ("kinacc.report.table", "kinacc.derive.verdict", "kinacc.report.adams_functions", "pathlib",
         "json", "unicodedata")
 
 PROBE = """
@@ -69,7 +69,7 @@ def test_json_and_csv_runs_skip_the_table_modules_pathlib_json_and_unicodedata(a
 
 def test_a_table_run_imports_the_table_modules():
     """The probe sees these modules when they are used (so the test above can fail)."""
-    assert {"kinacc.report.table", "kinacc.verdict"} <= imported("compare", "fanuc", "--at", "3.6",
+    assert {"kinacc.report.table", "kinacc.derive.verdict"} <= imported("compare", "fanuc", "--at", "3.6",
                                                                  among=LAZY)
 
 

@@ -1,4 +1,4 @@
-"""Verdicts and their reasons (kinacc.verdict), each on a linkage built for it, and the
+"""Verdicts and their reasons (kinacc.derive.verdict), each on a linkage built for it, and the
 whole-motion summary against a closed form.
 
 The reasons follow from E = Ω_parent × ω s (theory.md); every case below is built so that
@@ -13,9 +13,9 @@ import math
 import numpy as np
 import pytest
 
-from kinacc import verdict
 from kinacc.analysis import analyse
-from kinacc.loader import load
+from kinacc.derive import verdict
+from kinacc.input.loader import load
 from tests.conftest import write
 
 CHAIN = """

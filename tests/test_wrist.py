@@ -1,8 +1,8 @@
-"""The closed-form inverse position of wrist-partitioned 6R arms (kinacc.wrist).
+"""The closed-form inverse position of wrist-partitioned 6R arms (kinacc.solve.wrist).
 
-Independent sources: the general forward kinematics of kinacc.kinematics (not the closed
+Independent sources: the general forward kinematics of kinacc.solve.kinematics (not the closed
 form's own), seeded random configurations whose poses must give them back, and the numeric
-multi-start search of kinacc.branch for the number of solutions.
+multi-start search of kinacc.solve.branch for the number of solutions.
 
 Tolerances: every solution must reproduce its pose to 1e-9 (mm, rad; the brief's figure — the
 solver's is ~1e-13); a random configuration is recovered to 1e-6 rad (solutions near a
@@ -17,14 +17,14 @@ import math
 import numpy as np
 import pytest
 
-from kinacc import wrist
 from kinacc.analysis import problem_for
-from kinacc.branch import _search, enumerate_solutions
-from kinacc.kinematics import walk_transform
-from kinacc.loader import load
-from kinacc.position import prescribe
-from kinacc.tolerances import DEFAULT
-from kinacc.transform import rotation_vector
+from kinacc.geometry.transform import rotation_vector
+from kinacc.input.loader import load
+from kinacc.solve import wrist
+from kinacc.solve.branch import _search, enumerate_solutions
+from kinacc.solve.kinematics import walk_transform
+from kinacc.solve.position import prescribe
+from kinacc.solve.tolerances import DEFAULT
 from tests.conftest import FANUC_DH_ROWS, PUMA_DH_ROWS, write
 
 REPRODUCE = 1e-9
@@ -83,7 +83,7 @@ def load_arm(path):
 
 
 def reached(problem, q):
-    """End-effector poses by the general forward kinematics (kinacc.kinematics), (M, 4, 4)."""
+    """End-effector poses by the general forward kinematics (kinacc.solve.kinematics), (M, 4, 4)."""
     linkage = problem.linkage
     return walk_transform(linkage, linkage.end_effector_path, q) @ linkage.tool
 
@@ -245,7 +245,7 @@ def test_names_are_distinct_and_complete(puma):
 
 def test_names_agree_with_the_geometry(fanuc, puma):
     """The names from their definitions (README), computed another way: heights, angles."""
-    from kinacc.kinematics import pair_axes
+    from kinacc.solve.kinematics import pair_axes
 
     for linkage, motion in (fanuc, puma):
         problem = problem_for(linkage, motion)
@@ -278,7 +278,7 @@ def test_names_agree_with_the_geometry(fanuc, puma):
 
 def arm_wrist(arm, q):
     """Wrist centre in the ground frame: the general forward kinematics of link 3 · w3."""
-    from kinacc.kinematics import link_poses
+    from kinacc.solve.kinematics import link_poses
 
     T3 = link_poses(arm.linkage, np.asarray(q)[None])["3"][0]
     return T3[:3, :3] @ arm.w3 + T3[:3, 3]

@@ -26,8 +26,8 @@ from __future__ import annotations
 
 import re
 
-from ..model import Linkage
-from ..record import frozen
+from ..core.record import frozen
+from ..model.linkage import Linkage
 
 
 @frozen

@@ -1,11 +1,11 @@
-"""Rendering of :class:`~kinacc.check.Verification` (``kinacc check``): a table and JSON."""
+"""Rendering of :class:`~kinacc.verify.check.Verification` (``kinacc check``): a table and JSON."""
 
 from __future__ import annotations
 
 import json
 import math
 
-from ..check import GROWTH, OFFSETS, SAFETY, STEP_FRACTION, Verification
+from ..verify.check import GROWTH, OFFSETS, SAFETY, STEP_FRACTION, Verification
 
 
 def _e(x: float) -> str:

@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from ..record import frozen
+from ..core.record import frozen
 
 #: Display angle units: factor from radians.
 ANGLE_UNITS = {"rad": 1.0, "deg": 180.0 / math.pi}

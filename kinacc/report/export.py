@@ -38,7 +38,7 @@ def _header(linkage) -> dict:
 def _samples(result: Result, points=()):
     """The JSON ``samples`` entries of ``result``, one dict at a time.
 
-    ``points`` (:class:`kinacc.points.PointSpec`, from ``solve --points``) add a ``points``
+    ``points`` (:class:`kinacc.derive.points.PointSpec`, from ``solve --points``) add a ``points``
     list to each sample: name, link, and position, velocity, acceleration in the ground frame.
     """
     motions = _point_motions(result, points)
@@ -169,7 +169,7 @@ def _json_value(value) -> str:
 def _point_motions(result, points):
     if not points:
         return []
-    from ..points import point_motions
+    from ..derive.points import point_motions
 
     return point_motions(result, points)
 

@@ -15,8 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import verdict
-from ..errors import InputError
+from ..core.errors import InputError
+from ..derive import verdict
 from .display import Display, auto_scale, power_label
 
 #: Figure formats by suffix.
@@ -49,7 +49,7 @@ def check_path(path: str, option: str = "--plot") -> Path:
         shown = f"'{target.suffix}'" if target.suffix else "no suffix"
         raise InputError(f"{option} {path}: unknown figure format ({shown}); the suffix picks it: "
                          f"{', '.join(FORMATS)}")
-    from ..atomic import check_output_path
+    from .atomic import check_output_path
 
     try:
         check_output_path(path, tuple(FORMATS))
@@ -59,14 +59,14 @@ def check_path(path: str, option: str = "--plot") -> Path:
 
 
 def save(figure, path) -> None:
-    """Write ``figure`` to ``path`` whole or not at all (:func:`kinacc.atomic.atomic_write`).
+    """Write ``figure`` to ``path`` whole or not at all (:func:`kinacc.report.atomic.atomic_write`).
 
     Raises
     ------
     InputError
         The file cannot be written.
     """
-    from ..atomic import atomic_write
+    from .atomic import atomic_write
 
     fmt = FORMATS[Path(path).suffix.lower()]
     atomic_write(path, lambda handle: figure.savefig(handle, format=fmt, dpi=DPI), binary=True)
@@ -204,7 +204,7 @@ def _empty(ax, pair, text: str) -> None:
 
 def components_figure(history, marks=None, display: Display = Display()):
     """One panel per pair: ``α#`` decomposed in a frame aligned with the pair axis and fixed in
-    the parent link (:func:`kinacc.verdict.axis_frame_components`): the axial component
+    the parent link (:func:`kinacc.derive.verdict.axis_frame_components`): the axial component
     ``α#·s`` (= α) and the perpendicular ones ``E·x``, ``E·y``, with ``|E|``."""
     from matplotlib.lines import Line2D
 

@@ -1,6 +1,6 @@
 """A progress bar on stderr for long analyses (rich.progress), shown only to people.
 
-The solver knows nothing of rich: :func:`kinacc.position.follow` calls a plain
+The solver knows nothing of rich: :func:`kinacc.solve.position.follow` calls a plain
 ``progress(done, total)`` callback. :class:`TerminalProgress` is such a callback that stays
 silent for the first :data:`DELAY` seconds — most analyses are over by then — and draws a bar
 afterwards; :func:`progress_for` gives one only when stderr is a terminal and ``--quiet`` is off.
@@ -47,7 +47,13 @@ class TerminalProgress:
             if now - self.start < self.delay or done >= total:
                 return
             from rich.console import Console
-            from rich.progress import BarColumn, Progress, TaskProgressColumn, TextColumn, TimeRemainingColumn
+            from rich.progress import (
+                BarColumn,
+                Progress,
+                TaskProgressColumn,
+                TextColumn,
+                TimeRemainingColumn,
+            )
 
             console = Console(file=self.stream, stderr=self.stream is sys.stderr)
             self._progress = Progress(TextColumn("{task.description}"), BarColumn(),

@@ -1,4 +1,4 @@
-"""Rendering of :func:`kinacc.reconcile.reconcile` (``kinacc reconcile``): tables and CSV."""
+"""Rendering of :func:`kinacc.verify.reconcile.reconcile` (``kinacc reconcile``): tables and CSV."""
 
 from __future__ import annotations
 
@@ -7,9 +7,8 @@ import io
 import math
 
 from ..analysis import Result
-from ..reconcile import LABELS as _SHORT
-from ..reconcile import OWN_ACCURACY, UNITS, Export, advice
-
+from ..verify.reconcile import LABELS as _SHORT
+from ..verify.reconcile import OWN_ACCURACY, UNITS, Export, advice
 
 
 def _digits(column) -> str:
@@ -66,7 +65,7 @@ def relative_values(result: Result, export: Export) -> tuple:
 
     Each pair in the unit of its first column; rows in the export's order.
     """
-    from ..reconcile import candidates
+    from ..verify.reconcile import candidates
 
     pairs = {}
     for column in export.columns:

@@ -12,8 +12,8 @@ import itertools
 import sys
 from dataclasses import field
 
-from ..errors import InputError
-from ..record import frozen
+from ..core.errors import InputError
+from ..core.record import frozen
 from .display import Display
 
 
@@ -38,9 +38,9 @@ class Request:
 def _prepare(request: Request):
     import os
 
-    from ..catalog import resolve
-    from ..limits import check_intervals
-    from ..loader import load
+    from ..analysis import load
+    from ..input.catalog import resolve
+    from ..input.limits import check_intervals
 
     check_intervals(request.intervals)
     if request.plot or request.plot_components:
@@ -52,7 +52,7 @@ def _prepare(request: Request):
             check_path(request.plot_components, "--plot-components")
     path = resolve(request.linkage)
     if request.output is not None:
-        from ..atomic import check_output_path
+        from .atomic import check_output_path
 
         check_output_path(request.output)
         if os.path.isfile(path) and os.path.exists(request.output) and os.path.samefile(path, request.output):
@@ -130,7 +130,7 @@ def _emit(request: Request, result, tables, points=()) -> None:
     if request.output is None:
         write(sys.stdout)
     else:
-        from ..atomic import atomic_write
+        from .atomic import atomic_write
 
         atomic_write(request.output, write)
 
@@ -170,7 +170,7 @@ def solve(request: Request) -> None:
         if request.fmt == "csv":
             raise InputError("--points is not part of the CSV contract (one row per sample and "
                              "pair); use --format json or table")
-        from ..points import parse_points
+        from ..derive.points import parse_points
 
         specs = parse_points(request.points, linkage)
     stream = request.fmt != "table" and not request.plot

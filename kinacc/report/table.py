@@ -2,7 +2,7 @@
 
 Numbers are shown in the display units of :class:`~kinacc.report.display.Display` (angle unit,
 power of ten for accelerations), with 8 significant digits on the largest of a table's
-accelerations; values that are rounding of the arithmetic (:data:`kinacc.verdict.NOISE`) are
+accelerations; values that are rounding of the arithmetic (:data:`kinacc.derive.verdict.NOISE`) are
 shown as 0. JSON and CSV (:mod:`kinacc.report.export`) are not affected by any of this.
 """
 
@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import verdict
 from ..analysis import Result
+from ..derive import verdict
 from .display import Display, decimals_for, number, percent, power_label
 
 #: What the difference means, in one line (shown under every comparison table).
@@ -50,7 +50,7 @@ def _pair_arrays(result: Result):
 
 def compare_tables(result: Result, display: Display = Display()):
     """One table per reported instant: per pair α, |α#|, α#·s, |E|, relative difference and
-    the verdict with its reason (:mod:`kinacc.verdict`)."""
+    the verdict with its reason (:mod:`kinacc.derive.verdict`)."""
     comparison = verdict.compare(result)
     f = display.angle_factor
     scale = display.acceleration_scale(f * np.concatenate([comparison.adams.ravel(),
@@ -199,7 +199,7 @@ def solve_tables(result: Result, display: Display = Display(), motion=None, poin
 
 
 def _point_motions(result, points):
-    from ..points import point_motions
+    from ..derive.points import point_motions
 
     return point_motions(result, points)
 
@@ -253,7 +253,7 @@ def render(tables, file=None) -> None:
 
 
 def branch_table(listing: dict):
-    """The solutions of ``kinacc branches`` (:func:`kinacc.branch_report.branch_listing`)."""
+    """The solutions of ``kinacc branches`` (:func:`kinacc.analysis.branches`)."""
     from rich import box
     from rich.table import Table
 

@@ -27,8 +27,8 @@ HERE = pathlib.Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent.parent))
 
 from kinacc.analysis import analyse  # noqa: E402
-from kinacc.catalog import linkage_dir  # noqa: E402
-from kinacc.loader import load  # noqa: E402
+from kinacc.input.catalog import linkage_dir  # noqa: E402
+from kinacc.input.loader import load  # noqa: E402
 
 DEG = 180.0 / math.pi
 

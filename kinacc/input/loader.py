@@ -1,0 +1,480 @@
+"""From a YAML linkage file to a :class:`~kinacc.model.linkage.Linkage` and a :class:`~kinacc.model.motion.Motion`.
+
+The format is documented in the README ("The linkage file"). Two ways to describe the linkage:
+
+* ``dh:`` — a Denavit–Hartenberg table typed as printed, proximal (Craig, "modified":
+  ``T_{i-1,i} = RotX(α_{i-1}) TransX(a_{i-1}) RotZ(θ_i) TransZ(d_i)``) or distal (classic:
+  ``T_{i-1,i} = RotZ(θ_i) TransZ(d_i) TransX(a_i) RotX(α_i)``); a serial chain, or one loop
+  (``loop: true``) whose last row closes back to the fixed link;
+* ``pairs:`` — links and pairs by axis and point in an assembled reference configuration, for
+  multi-loop linkages.
+
+Every error names the file, line and key (:mod:`kinacc.input.source`).
+"""
+
+from __future__ import annotations
+
+
+import numpy as np
+
+from ..geometry.transform import (
+    from_rotation_translation,
+    orthonormality_error,
+    rot_x,
+    rot_z,
+    rotation_about_axis,
+    rotation_from_rpy,
+    trans_x,
+    trans_z,
+)
+from ..model.expression import ExpressionError, free_names
+from ..model.linkage import Linkage, Pair
+from ..model.motion import (
+    Branch,
+    ConstantOrientation,
+    EulerOrientation,
+    Motion,
+    PoseMotion,
+    TimeGrid,
+)
+from .limits import MAX_INTERVALS  # noqa: E402  (re-exported: kinacc.input.loader.MAX_INTERVALS)
+from .source import Located, clip, read_document, suggest
+from .units import ANGLE, LENGTH, Units, split_unit
+from .values import PAIR_TYPES, expression, quantity, why_refused
+
+#: Largest deviation from orthonormality accepted for a rotation matrix (then re-orthonormalised).
+ROTATION_TOLERANCE = 1e-6
+
+_TOP = ("name", "description", "source", "units", "dh", "pairs", "links", "fixed", "tool", "base",
+        "motion")
+_BLANK = ("-", "–", "—", "")
+
+
+def load(path: str):
+    """Read the linkage file at ``path``.
+
+    Returns
+    -------
+    linkage : Linkage
+    motion : Motion
+
+    Raises
+    ------
+    InputError
+        Anything wrong with the file, with its place.
+    """
+    root = read_document(path)
+    return build(root)
+
+
+def build(root: Located):
+    """Build the linkage and motion from a parsed document (see :func:`load`)."""
+    top = root.mapping(required=("name", "motion"), optional=_TOP)
+    if "units" not in top:
+        raise root.error("missing key 'units' (e.g. units: {length: mm, angle: deg})")
+    units = _units(top["units"])
+    name = top["name"].text()
+    for free_text in ("description", "source"):
+        if free_text in top:
+            top[free_text].scalar()  # one value (text), not a list or mapping
+    if ("dh" in top) == ("pairs" in top):
+        raise root.error("give the linkage either as a 'dh' table or as 'pairs' (exactly one)")
+    reference = None
+    if "dh" in top:
+        for key in ("links", "fixed"):
+            if key in top:
+                raise top[key].error(f"'{key}' belongs to the 'pairs' form; a 'dh' table names "
+                                     "its links itself")
+        pairs, links, fixed, end_link = _dh_linkage(top["dh"], units, top.get("base"))
+    else:
+        from .pair_form import pairs_linkage
+
+        for key in ("tool", "base"):
+            if key in top:
+                raise top[key].error(f"'{key}' is not used by the 'pairs' form (the reference "
+                                     "configuration is drawn in the ground frame)")
+        pairs, links, fixed, reference = pairs_linkage(top["pairs"], top.get("links"),
+                                                       top.get("fixed"), units, root)
+        end_link = None
+    tool = _transform(top["tool"], units) if "tool" in top else np.eye(4)
+    linkage = Linkage(name=name, length_unit=units.length, pairs=tuple(pairs), links=tuple(links),
+                      fixed=fixed, end_effector=end_link, tool=tool, source=root.file,
+                      reference=None if reference is None else
+                      tuple(reference[i] for i in range(len(pairs))))
+    if "tool" in top and linkage.is_closed:
+        raise top["tool"].error("a closed linkage has no end-effector tool; remove 'tool'")
+    motion = _motion(top["motion"], linkage, units, reference)
+    return linkage, motion
+
+
+# --- units and quantities ----------------------------------------------------------------
+def _units(node: Located) -> Units:
+    entries = node.mapping(required=("length", "angle"), optional=("time",))
+    length = entries["length"].text(tuple(LENGTH))
+    angle = entries["angle"].text(tuple(ANGLE))
+    if "time" in entries:
+        entries["time"].text(("s",))
+    return Units(length=length, angle=angle)
+
+
+# --- DH tables ---------------------------------------------------------------------------
+_DH_KEYS = ("convention", "columns", "rows", "loop", "names")
+_COLUMNS = ("i", "name", "type", "theta", "d", "a", "alpha", "a_prev", "alpha_prev", "pitch")
+
+
+def _dh_linkage(node: Located, units: Units, base_node):
+    entries = node.mapping(required=("convention", "rows"), optional=_DH_KEYS[1:] + ())
+    convention = entries["convention"].text(("proximal", "distal"))
+    loop = False
+    if "loop" in entries:
+        loop = entries["loop"].scalar()
+        if not isinstance(loop, bool):
+            raise entries["loop"].error("expected true or false")
+    rows = _dh_rows(entries, convention)
+    cells = [_dh_row(r, cols, units) for r, cols in rows]
+    has_prev = any("a_prev" in c or "alpha_prev" in c for c in cells)
+    if has_prev and convention == "distal":
+        raise entries["rows"].error("a_prev/alpha_prev columns belong to the proximal convention")
+
+    # Row 0 of a proximal table typed as printed holds only a_0 and alpha_0.
+    first_index = cells[0].get("i")
+    zero_row = None
+    if convention == "proximal" and not has_prev and not loop:
+        if first_index is not None and first_index[0] != 0:
+            raise rows[0][0].error("a proximal table with a/alpha columns starts with row i = 0 "
+                                   "(holding a_0 and alpha_0); row 0 is missing — or use "
+                                   "a_prev/alpha_prev columns")
+        zero_row, cells = cells[0], cells[1:]
+        if zero_row["variable"] is not None:
+            raise rows[0][0].error("row 0 of a proximal table has no joint: leave theta and d blank ('-')")
+    _check_numbering(rows, cells, zero_row)
+    n = len(cells)
+    if n == 0:
+        raise entries["rows"].error("the table has no joint rows")
+    if loop and n < 2:
+        raise entries["rows"].error("a loop needs at least two rows")
+
+    names = _pair_names(entries.get("names"), cells, n, loop)
+    links = [str(n) if loop else "0"] + [str(i) for i in range(1, n + 1)]
+    if loop:
+        links = [str(i) for i in range(1, n + 1)]
+    base = _transform(base_node, units) if base_node is not None else np.eye(4)
+    if base_node is not None and loop:
+        raise base_node.error("a closed loop's frame is its fixed link; remove 'base'")
+
+    pairs = []
+    for j, row in enumerate(cells):
+        kind, offset_theta, offset_d = row["kind"], row["theta_offset"], row["d_offset"]
+        along_z = rot_z(offset_theta) @ trans_z(offset_d)
+        if convention == "proximal":
+            if has_prev:
+                a_prev, alpha_prev = row.get("a_prev", (0.0,))[0], row.get("alpha_prev", (0.0,))[0]
+            else:
+                previous = cells[j - 1] if j > 0 else (cells[-1] if loop else zero_row)
+                a_prev, alpha_prev = previous.get("a", (0.0,))[0], previous.get("alpha", (0.0,))[0]
+            before = rot_x(alpha_prev) @ trans_x(a_prev) @ along_z
+            after = np.eye(4)
+            if not loop and j == n - 1 and not has_prev:
+                for key in ("a", "alpha"):
+                    if key in row and row[key][0] != 0.0:
+                        raise row[key][1].error(f"{key} of the last row is not used by the proximal "
+                                                "convention; put the end-effector offset in 'tool' "
+                                                "(or is a row missing?)")
+        else:
+            before = np.eye(4)
+            after = along_z @ trans_x(row.get("a", (0.0,))[0]) @ rot_x(row.get("alpha", (0.0,))[0])
+        if j == 0:
+            before = base @ before
+        parent = links[j - 1] if loop else str(j)
+        if loop and j == 0:
+            parent = str(n)
+        child = str(j + 1)
+        pairs.append(Pair(name=names[j], kind=kind, parent=parent, child=child, before=before,
+                          after=after, pitch=row["pitch"]))
+    fixed = str(n) if loop else "0"
+    end_link = None if loop else str(n)
+    return pairs, links, fixed, end_link
+
+
+def _dh_rows(entries, convention):
+    """The rows, each as (Located row, {column: Located cell})."""
+    columns = None
+    if "columns" in entries:
+        columns = [c.text(_COLUMNS) for c in entries["columns"].sequence()]
+        for needed in ("theta", "d"):
+            if needed not in columns:
+                raise entries["columns"].error(f"the columns must include '{needed}'")
+        if len(set(columns)) != len(columns):
+            raise entries["columns"].error("a column is listed twice")
+    out = []
+    for row in entries["rows"].sequence():
+        if row.is_mapping:
+            cells = row.mapping(required=("theta", "d"), optional=_COLUMNS)
+        else:
+            if columns is None:
+                raise entries["rows"].error("rows given as lists need 'columns', e.g. "
+                                            "columns: [i, theta, d, a, alpha]")
+            items = row.sequence()
+            if len(items) != len(columns):
+                raise row.error(f"this row has {len(items)} value{'s' * (len(items) != 1)} but "
+                                f"there are {len(columns)} "
+                                f"columns ({', '.join(columns)})")
+            cells = dict(zip(columns, items))
+        out.append((row, cells))
+    if not out:
+        raise entries["rows"].error("the table has no rows")
+    return out
+
+
+def _blank(node: Located) -> bool:
+    value = node.scalar()
+    return value is None or (isinstance(value, str) and value.strip() in _BLANK)
+
+
+def _dh_row(row: Located, cells: dict, units: Units) -> dict:
+    """One row: its joint variable and type, constant offsets and the other parameters.
+
+    The joint variable is the name in the theta cell (revolute, helical) or the d cell
+    (prismatic), possibly with a constant offset: ``theta2 - pi/2``.
+    """
+    out = {"row": row, "variable": None, "theta_offset": 0.0, "d_offset": 0.0, "pitch": 0.0}
+    for key in ("i", "name"):
+        if key in cells:
+            out[key] = (cells[key].integer(minimum=0) if key == "i" else cells[key].text(), cells[key])
+    variables = {}
+    for key, kind in (("theta", "angle"), ("d", "length")):
+        cell = cells[key]
+        if _blank(cell):
+            continue
+        value = cell.scalar()
+        names = set()
+        if isinstance(value, str):
+            body, _ = split_unit(value)
+            try:
+                names = free_names(body)
+            except ExpressionError as error:
+                raise cell.error(why_refused(body, error)) from None
+        if not names:
+            out[f"{key}_offset"] = quantity(cell, kind, units)
+            continue
+        if len(names) > 1:
+            raise cell.error(f"a DH cell may hold one joint variable; found {', '.join(sorted(names))}")
+        (variable,) = names
+        scaled = expression(cell, kind, units, variable=variable)
+        jet0, jet1 = scaled.jet(np.array([0.0])), scaled.jet(np.array([1.0]))
+        slope = jet0[1][0] / scaled.factor
+        if not (abs(slope - 1) < 1e-12 and abs(jet1[1][0] / scaled.factor - 1) < 1e-12
+                and abs(jet0[2][0]) < 1e-12):
+            raise cell.error(f"the joint variable must appear as '{variable} + offset' "
+                             "(coefficient 1)")
+        out[f"{key}_offset"] = float(jet0[0][0])
+        variables[key] = variable
+    for key in ("a", "alpha", "a_prev", "alpha_prev"):
+        if key in cells and not _blank(cells[key]):
+            kind = "length" if key.startswith("a_") or key == "a" else "angle"
+            if key in ("alpha", "alpha_prev"):
+                kind = "angle"
+            out[key] = (quantity(cells[key], kind, units), cells[key])
+    if len(variables) > 1:
+        raise row.error("a row has one joint variable, in theta (R, H) or in d (P); found two")
+    declared = None
+    if "type" in cells and not _blank(cells["type"]):
+        declared = PAIR_TYPES.get(cells["type"].text())
+        if declared is None:
+            raise cells["type"].error(f"unknown joint type '{clip(cells['type'].scalar())}'"
+                                      f"{suggest(cells['type'].scalar(), tuple(PAIR_TYPES))}")
+    if variables:
+        (where, variable), = variables.items()
+        inferred = "R" if where == "theta" else "P"
+        kind = declared or inferred
+        if kind in ("R", "H") and where != "theta" or kind == "P" and where != "d":
+            raise cells[where].error(f"a type {kind} joint's variable belongs in "
+                                     f"{'theta' if kind != 'P' else 'd'}")
+        out["variable"], out["kind"] = variable, kind
+        if kind == "H":
+            if "pitch" not in cells or _blank(cells["pitch"]):
+                raise row.error("a helical (H) joint needs a 'pitch' (length per radian)")
+            out["pitch"] = quantity(cells["pitch"], "length", units)
+    elif declared is not None:
+        raise cells["type"].error("this row has no joint variable (a name in theta or d)")
+    return out
+
+
+def _check_numbering(rows, cells, zero_row):
+    indices = [c["i"] for c in cells if "i" in c]
+    if not indices:
+        return
+    if len(indices) != len(cells):
+        raise rows[0][0].error("give the 'i' column in every row or in none")
+    start = 1
+    for expected, (value, where) in enumerate(indices, start=start):
+        if value != expected:
+            what = "missing" if value > expected else "out of order or repeated"
+            raise where.error(f"expected row i = {expected} here, got {value}: a row is {what}")
+
+
+def _pair_names(node, cells, n, loop):
+    if node is not None:
+        names = [c.text() for c in node.sequence(length=n)]
+    else:
+        names = []
+        for j, row in enumerate(cells):
+            if "name" in row:
+                names.append(row["name"][0])
+            else:
+                names.append(f"{(n if loop else 0) if j == 0 else j}-{j + 1}")
+    seen = {}
+    for j, name in enumerate(names):
+        if name in seen:
+            where = node.sequence()[j] if node is not None else cells[j]["row"]
+            raise where.error(f"pair name '{clip(name)}' is used twice")
+        seen[name] = j
+    for j, row in enumerate(cells):
+        if row["variable"] is None:
+            raise row["row"].error("this row has no joint variable: put a name such as "
+                                   f"theta{j + 1} in theta (revolute) or d{j + 1} in d (prismatic)")
+    return names
+
+
+# --- transforms and rotations ------------------------------------------------------------
+def _transform(node: Located, units: Units) -> np.ndarray:
+    entries = node.mapping(optional=("translation", "rotation"))
+    p = np.zeros(3)
+    if "translation" in entries:
+        p = np.array([quantity(c, "length", units) for c in entries["translation"].sequence(3)])
+    R = _rotation(entries["rotation"], units) if "rotation" in entries else np.eye(3)
+    return from_rotation_translation(R, p)
+
+
+def _rotation(node: Located, units: Units) -> np.ndarray:
+    """A constant rotation: ``matrix``, ``rpy`` or ``axis`` + ``angle``."""
+    entries = node.mapping(optional=("matrix", "rpy", "axis", "angle"))
+    given = [k for k in ("matrix", "rpy", "axis") if k in entries]
+    if len(given) != 1:
+        raise node.error("give exactly one of matrix, rpy, or axis with angle")
+    if "matrix" in entries:
+        rows = entries["matrix"].sequence(3)
+        R = np.array([[quantity(c, "number", units) for c in r.sequence(3)] for r in rows])
+        deviation, det = orthonormality_error(R)
+        if deviation > ROTATION_TOLERANCE or det < 0:
+            raise entries["matrix"].error(
+                f"not a rotation matrix: |RᵀR − I| = {deviation:.2g} (limit {ROTATION_TOLERANCE:g})"
+                + (", det < 0 (a reflection)" if det < 0 else "")
+                + "; give more digits or use rpy / axis-angle")
+        U, _, Vt = np.linalg.svd(R)
+        return U @ Vt
+    if "rpy" in entries:
+        roll, pitch, yaw = (quantity(c, "angle", units) for c in entries["rpy"].sequence(3))
+        return rotation_from_rpy(roll, pitch, yaw)
+    if "angle" not in entries:
+        raise node.error("an axis rotation needs 'angle'")
+    axis = np.array([quantity(c, "number", units) for c in entries["axis"].sequence(3)])
+    norm = np.linalg.norm(axis)
+    if norm < 1e-12:
+        raise entries["axis"].error("the axis has zero length")
+    return rotation_about_axis(axis / norm, quantity(entries["angle"], "angle", units))
+
+
+# --- motion ------------------------------------------------------------------------------
+def _motion(node: Located, linkage: Linkage, units: Units, reference=None) -> Motion:
+    """``motion:``; ``reference`` (pairs form) is the configuration the file draws, the default
+    branch: the motion starts in the assembly nearest to it."""
+    entries = node.mapping(required=("time",), optional=("end_effector", "inputs", "branch"))
+    grid = _grid(entries["time"], units)
+    pose = None
+    inputs = {}
+    if "end_effector" in entries and "inputs" in entries:
+        raise node.error("give either 'end_effector' (inverse analysis) or 'inputs' (driven "
+                         "pairs), not both")
+    if "end_effector" in entries:
+        if linkage.is_closed:
+            raise entries["end_effector"].error("a closed linkage is driven through 'inputs', "
+                                                "not by an end-effector motion")
+        if reference is not None:
+            raise entries["end_effector"].error("inverse analysis of a serial arm needs the "
+                                                "'dh' form (it names the end-effector link)")
+        pose = _pose(entries["end_effector"], units)
+    elif "inputs" in entries:
+        for name, cell in entries["inputs"].entries():
+            if name not in linkage.pair_names:
+                raise cell.error(f"no pair named '{clip(name)}'{suggest(name, linkage.pair_names)}")
+            index = linkage.pair_index(name)
+            kind = "angle" if linkage.pairs[index].is_angular else "length"
+            inputs[index] = expression(cell, kind, units)
+        if not linkage.is_closed and len(inputs) != len(linkage.pairs):
+            missing = [p.name for i, p in enumerate(linkage.pairs) if i not in inputs]
+            raise entries["inputs"].error(f"forward analysis of a serial chain drives every pair; "
+                                          f"missing: {', '.join(missing)}")
+    else:
+        raise node.error("missing key 'end_effector' or 'inputs': what moves?")
+    if "branch" in entries:
+        branch = _branch(entries["branch"], linkage, units)
+    else:
+        branch = Branch(near=dict(reference)) if reference is not None else Branch()
+    lines = {"motion.inputs": entries["inputs"].line} if "inputs" in entries else {}
+    return Motion(grid=grid, pose=pose, inputs=inputs, branch=branch, lines=lines)
+
+
+def _grid(node: Located, units: Units) -> TimeGrid:
+    entries = node.mapping(required=("start", "stop", "intervals"))
+    start = quantity(entries["start"], "number", units)
+    stop = quantity(entries["stop"], "number", units)
+    intervals = entries["intervals"].integer(minimum=1, maximum=MAX_INTERVALS)
+    if not stop > start:
+        raise entries["stop"].error(f"stop ({stop:g}) must be after start ({start:g})")
+    return TimeGrid(start, stop, intervals)
+
+
+def _pose(node: Located, units: Units) -> PoseMotion:
+    entries = node.mapping(required=("position", "orientation"))
+    position = tuple(expression(c, "length", units) for c in entries["position"].sequence(3))
+    orient = entries["orientation"]
+    fields = orient.mapping(optional=("matrix", "rpy", "axis", "angle", "euler"))
+    if "rpy" in fields or "euler" in fields:
+        if "euler" in fields:
+            e = fields["euler"].mapping(required=("axes", "angles"))
+            axes = e["axes"].text()
+            if len(axes) != 3 or any(a not in "xyz" for a in axes) or axes[0] == axes[1] or axes[1] == axes[2]:
+                raise e["axes"].error("Euler axes are three of x, y, z with no two neighbours "
+                                      "equal, e.g. zyz or zyx")
+            angles = tuple(expression(c, "angle", units) for c in e["angles"].sequence(3))
+        else:
+            roll, pitch, yaw = (expression(c, "angle", units) for c in fields["rpy"].sequence(3))
+            axes, angles = "zyx", (yaw, pitch, roll)
+        if len(fields) != 1:
+            raise orient.error("give exactly one of matrix, rpy, euler, or axis with angle")
+        if all(a.expression.is_constant for a in angles):
+            R = EulerOrientation(axes, angles).evaluate(np.zeros(1))[0][0]
+            return PoseMotion(position, ConstantOrientation(np.array(R)))
+        return PoseMotion(position, EulerOrientation(axes, angles))
+    return PoseMotion(position, ConstantOrientation(_rotation(orient, units)))
+
+
+def _branch(node: Located, linkage: Linkage, units: Units) -> Branch:
+    """``branch: {near: …}``, ``{index: N}`` or ``{name: …}`` (exactly one)."""
+    entries = node.mapping(optional=("near", "index", "name"))
+    if len(entries) != 1:
+        raise node.error("say which branch to follow with exactly one of near: [values], "
+                         "index: N or name: NAME (see 'kinacc branches')")
+    if "index" in entries:
+        return Branch(index=entries["index"].integer(minimum=0))
+    if "name" in entries:
+        return Branch(name=entries["name"].text())
+    near = {}
+    cell = entries["near"]
+    if cell.is_sequence:
+        items = cell.sequence()
+        if len(items) != len(linkage.pairs):
+            raise cell.error(f"expected {len(linkage.pairs)} values, one per pair "
+                             f"({', '.join(linkage.pair_names)}); got {len(items)}")
+        pairs = list(zip(range(len(items)), items))
+    else:
+        pairs = []
+        for name, item in cell.entries():
+            if name not in linkage.pair_names:
+                raise item.error(f"no pair named '{clip(name)}'{suggest(name, linkage.pair_names)}")
+            pairs.append((linkage.pair_index(name), item))
+    for index, item in pairs:
+        kind = "angle" if linkage.pairs[index].is_angular else "length"
+        near[index] = quantity(item, kind, units)
+    return Branch(near=near)

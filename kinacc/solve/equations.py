@@ -1,0 +1,296 @@
+"""The constraint equations of an analysis and their batched velocity/acceleration solution.
+
+Each constraint is a walk through the link–pair graph whose end is prescribed: a loop returns to
+its start (``theory.md``, closed loops) and a serial arm's walk ends at the end-effector, whose
+pose is given (``theory.md``, serial chain). With ``σ = ±1`` the direction a step crosses a pair:
+
+* velocity      ``Σ σ ω $ = V``            (V = 0 for a loop),
+* acceleration  ``Σ σ α $ + L = A_R``      (A_R = 0 for a loop),
+  ``L = Σ_{i<k} [σ_i ω_i $_i , σ_k ω_k $_k]`` in walk order (:func:`kinacc.geometry.screw.lie_screw`).
+
+The driven pairs' columns move to the right-hand side, and the system
+``J_u x = b`` is solved for the unknown pairs at every sample at once, in the least-squares
+sense with the residual checked (spherical and planar loops have rank 3).
+"""
+
+from __future__ import annotations
+
+from functools import cached_property
+
+import numpy as np
+
+from ..core.errors import AnalysisError
+from ..core.record import frozen
+from ..geometry.screw import lie_screw
+from ..model.linkage import Linkage
+from .tolerances import DEFAULT, Tolerances
+
+
+@frozen
+class Constraint:
+    """A walk with a prescribed end: ``kind`` is ``"loop"`` or ``"end_effector"``."""
+
+    kind: str
+    start: str
+    steps: tuple
+
+    @cached_property
+    def order(self):
+        """The pairs the walk crosses, in order, and the signs ``σ`` it crosses them with:
+        an index array (a slice for pairs 0, 1, … in file order) and a float array, or None
+        where every sign is +1."""
+        pairs = [s.pair for s in self.steps]
+        signs = np.array([float(s.sign) for s in self.steps])
+        index = slice(0, len(pairs)) if pairs == list(range(len(pairs))) else np.array(pairs)
+        return index, None if np.all(signs == 1.0) else signs
+
+    def signs(self, n_pairs: int) -> np.ndarray:
+        """Signed incidence ``σ`` of the walk over all pairs, shape (n,)."""
+        sigma = np.zeros(n_pairs)
+        for step in self.steps:
+            sigma[step.pair] += step.sign
+        return sigma
+
+
+@frozen
+class Problem:
+    """What the solver solves: the linkage, its constraints, the unknown and driven pairs."""
+
+    linkage: Linkage
+    constraints: tuple
+    unknown: tuple
+    known: tuple
+
+    @classmethod
+    def build(cls, linkage: Linkage, driven, with_pose: bool) -> "Problem":
+        """Constraints of ``linkage`` with pairs ``driven`` (indices) and, for inverse analysis,
+        the end-effector pose prescribed."""
+        constraints = [Constraint("loop", _loop_start(linkage, loop), loop) for loop in linkage.loops]
+        if with_pose:
+            constraints.insert(0, Constraint("end_effector", linkage.fixed, linkage.end_effector_path))
+        driven = tuple(sorted(driven))
+        unknown = tuple(i for i in range(len(linkage.pairs)) if i not in driven)
+        return cls(linkage, tuple(constraints), unknown, driven)
+
+    @property
+    def n_rows(self) -> int:
+        return 6 * len(self.constraints)
+
+    def row_weights(self) -> np.ndarray:
+        """Rows scaled so that linear parts are divided by the length scale, shape (6m,)."""
+        w = np.ones(6)
+        w[3:] = 1.0 / self.linkage.length_scale
+        return np.tile(w, len(self.constraints))
+
+    def column_weights(self) -> np.ndarray:
+        """Prismatic variables expressed in length scales, shape (n,)."""
+        L = self.linkage.length_scale
+        return np.array([1.0 if p.is_angular else L for p in self.linkage.pairs])
+
+    def jacobian(self, screws) -> np.ndarray:
+        """Unweighted constraint Jacobian ``[σ_k $]``, shape (N, 6m, n)."""
+        n = len(self.linkage.pairs)
+        columns = np.swapaxes(screws, -1, -2)  # (N, 6, n)
+        blocks = [columns * c.signs(n) for c in self.constraints]
+        if len(blocks) == 1:
+            return blocks[0]
+        return np.concatenate(blocks, axis=-2) if blocks else np.zeros(screws.shape[:-2] + (0, n))
+
+    def weighted_unknown(self, J) -> np.ndarray:
+        """``J_u`` with rows and columns weighted (:meth:`row_weights`, :meth:`column_weights`),
+        shape (N, 6m, n_u): the matrix whose condition is judged."""
+        u = list(self.unknown)
+        weights = self.row_weights()[:, None] * self.column_weights()[u][None, :]
+        return (J if len(u) == J.shape[-1] else J[:, :, u]) * weights
+
+    def conditions(self, screws) -> np.ndarray:
+        """cond₂ of the weighted ``J_u`` at configurations with pair screws ``screws``
+        (N, n, 6), shape (N,); 1 where no pair is unknown."""
+        if not self.unknown:
+            return np.ones(screws.shape[0])
+        return condition_numbers(self.weighted_unknown(self.jacobian(screws)))
+
+    def lie_screws(self, screws, rates) -> np.ndarray:
+        """``L`` of every constraint, stacked: shape (N, 6m)."""
+        parts = []
+        for c in self.constraints:
+            pairs, signs = c.order
+            crossed = rates[:, pairs] if signs is None else rates[:, pairs] * signs
+            parts.append(lie_screw(screws[:, pairs] * crossed[..., None]))
+        if len(parts) == 1:
+            return parts[0]
+        return np.concatenate(parts, axis=-1) if parts else np.zeros((rates.shape[0], 0))
+
+
+def _loop_start(linkage: Linkage, loop) -> str:
+    first = linkage.pairs[loop[0].pair]
+    return first.parent if loop[0].sign > 0 else first.child
+
+
+#: cond₂ above which :func:`condition_numbers` recomputes it from an SVD.
+EXACT_CONDITION = 1e4
+
+
+def condition_numbers(A) -> np.ndarray:
+    """cond₂ of a stack of square matrices ``A`` (N, n, n), from the eigenvalues of ``AᵀA``.
+
+    ``σ² = eig(AᵀA)`` costs two thirds of an SVD; its smallest eigenvalue carries an absolute
+    error ~n ε σ_max², so cond₂ is accurate to ~n ε cond₂² / 2 — 7e-8 relative at cond₂ =
+    :data:`EXACT_CONDITION` — and samples above it are redone by SVD, so the singularity limit
+    (1e8) is judged on exact singular values. Non-square stacks go to the SVD directly.
+    """
+    A = np.asarray(A, dtype=float)
+    if A.shape[0] == 0:
+        return np.zeros(0)
+    if A.shape[-1] != A.shape[-2]:
+        return _svd_condition(A)
+    eig = np.linalg.eigvalsh(np.swapaxes(A, -1, -2) @ A)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        condition = np.sqrt(eig[:, -1] / eig[:, 0])
+    exact = ~(condition <= EXACT_CONDITION)
+    if np.any(exact):
+        condition[exact] = _svd_condition(A[exact])
+    return condition
+
+
+def _svd_condition(A):
+    return _ratio(np.linalg.svd(A, compute_uv=False))
+
+
+def _ratio(S):
+    """σ_max / σ_min of singular values ``S`` (N, k), in decreasing order; inf where σ_min = 0."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(S[:, -1] > 0, S[:, 0] / S[:, -1], np.inf)
+
+
+@frozen
+class LinearSolution:
+    """Solution of ``J_u x = b`` at every sample."""
+
+    x: np.ndarray          # (N, n_u), unweighted
+    residual: np.ndarray   # (N,) relative residual
+
+
+class RateSystem:
+    """The weighted matrix ``J_u`` of every sample, factored once: inverted where it is square
+    (a 6-pair arm), by SVD otherwise (loops of rank < 6, chains of fewer pairs).
+
+    The velocity and the acceleration equations share ``J_u`` (``theory.md``: ``J ω = V`` and
+    ``J α = A_R − L``), so one factorisation serves both right-hand sides. ``singular`` lists
+    the samples whose cond₂ exceeds the limit; :attr:`condition` is computed when read.
+
+    Parameters
+    ----------
+    problem : Problem
+    J : ndarray, shape (N, 6m, n)
+        From :meth:`Problem.jacobian`.
+    """
+
+    def __init__(self, problem: Problem, J, tol: Tolerances = DEFAULT):
+        self.problem = problem
+        self.tol = tol
+        u = list(problem.unknown)
+        self.N = J.shape[0]
+        self.rw = problem.row_weights()
+        self.cw = problem.column_weights()[u]
+        self._condition = None
+        if not u:
+            self.A = None
+            self._condition = np.ones(self.N)
+            self.singular = np.zeros(0, dtype=int)
+            return
+        self.A = problem.weighted_unknown(J)
+        rows, cols = self.A.shape[-2:]
+        self.inverse = None
+        if rows == cols:
+            self._factor_square(tol)
+        else:
+            self._factor_svd(tol)
+
+    def _factor_svd(self, tol):
+        """Least squares by SVD (rank-deficient loops, chains with fewer than six pairs)."""
+        self.U, S, self.Vt = np.linalg.svd(self.A, full_matrices=False)
+        self._condition = _ratio(S)
+        keep = S > S[:, :1] / tol.condition
+        self.Sinv = np.where(keep, 1.0 / np.where(keep, S, 1.0), 0.0)
+        self.norm_A = S[:, 0]
+        self.singular = np.flatnonzero(~(self._condition <= tol.condition))
+
+    def _factor_square(self, tol):
+        """Square systems (a 6-pair arm): the inverse, and which samples are singular.
+
+        ``cond₂(A) ≤ κ_F = ‖A‖_F ‖A⁻¹‖_F ≤ n cond₂(A)``, so a sample with ``κ_F`` at or below
+        the limit is regular for certain and only the others (near-singular ones) need their
+        exact cond₂ (:func:`condition_numbers`) to be judged; the condition numbers of all
+        samples are computed only if :attr:`condition` is read. An exactly singular matrix in
+        the stack (LAPACK's zero pivot) sends the whole piece through the exact route.
+        """
+        A = self.A
+        self.norm_A = np.sqrt(np.einsum("nij,nij->n", A, A))        # ‖A‖_F ≥ σ_max
+        try:
+            with np.errstate(all="ignore"):
+                self.inverse = np.linalg.inv(A)
+            bound = self.norm_A * np.sqrt(np.einsum("nij,nij->n", self.inverse, self.inverse))
+            suspect = np.flatnonzero(~(bound <= tol.condition))
+        except np.linalg.LinAlgError:
+            self.inverse = np.zeros_like(A)
+            suspect = np.arange(self.N)
+        if suspect.size:
+            exact = condition_numbers(A[suspect])
+            regular = exact <= tol.condition
+            if np.any(regular):
+                self.inverse[suspect[regular]] = np.linalg.inv(A[suspect[regular]])
+            self.inverse[suspect[~regular]] = 0.0
+            self.singular = suspect[~regular]
+        else:
+            self.singular = suspect
+
+    @property
+    def condition(self) -> np.ndarray:
+        """cond₂ of the weighted ``J_u`` at every sample, shape (N,)."""
+        if self._condition is None:
+            self._condition = condition_numbers(self.A)
+        return self._condition
+
+    def solve(self, rhs, *, what: str, times, check: bool = True) -> LinearSolution:
+        """Least-squares solution of ``J_u x = rhs`` (driven pairs' terms already moved over).
+
+        Raises
+        ------
+        AnalysisError
+            At the first sample where ``J_u`` is singular (condition above ``tol.condition``)
+            or the equations are inconsistent (relative residual above ``tol.consistency``).
+        """
+        tol = self.tol
+        if self.A is None:
+            return LinearSolution(np.zeros((self.N, 0)), np.zeros(self.N))
+        b = rhs * self.rw
+        if self.inverse is not None:
+            xw = (self.inverse @ b[..., None])[..., 0]
+        else:
+            y = np.einsum("nji,nj->ni", self.U, b) * self.Sinv
+            xw = np.einsum("nji,nj->ni", self.Vt, y)
+        r = np.einsum("nij,nj->ni", self.A, xw) - b
+        scale = np.linalg.norm(b, axis=-1) + self.norm_A * np.linalg.norm(xw, axis=-1)
+        residual = np.linalg.norm(r, axis=-1) / np.where(scale > 0, scale, 1.0)
+        if check:
+            if self.singular.size:
+                k = self.singular[0]
+                condition = condition_numbers(self.A[k:k + 1])[0]
+                raise AnalysisError(f"singular configuration: cond(J) = {condition:.3g} "
+                                    f"(limit {tol.condition:.0e}); {what} is unbounded here",
+                                    t=float(times[k]))
+            bad = np.flatnonzero(~(residual <= tol.consistency))
+            if bad.size:
+                k = bad[0]
+                raise AnalysisError(f"the {what} equations are inconsistent: relative residual "
+                                    f"{residual[k]:.3g} (limit {tol.consistency:.0e}); the "
+                                    f"prescribed motion is not possible for this linkage",
+                                    t=float(times[k]))
+        return LinearSolution(xw * self.cw, residual)
+
+
+def solve_rates(problem: Problem, J, rhs, *, what: str, times, tol: Tolerances = DEFAULT,
+                check: bool = True) -> LinearSolution:
+    """Solve ``J_u x = rhs`` for the unknown pairs at every sample (see :class:`RateSystem`)."""
+    return RateSystem(problem, J, tol).solve(rhs, what=what, times=times, check=check)

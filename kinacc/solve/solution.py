@@ -1,0 +1,66 @@
+"""A solution of the position equations, and how far apart two configurations are.
+
+The records every branch method returns (:class:`Solution`, :class:`Solutions`: the closed
+forms of :mod:`kinacc.solve.closed_forms` and :mod:`kinacc.solve.wrist`, the numeric search of
+:mod:`kinacc.solve.branch`) and the metric they are compared by: weighted differences, angles
+of revolute and helical pairs modulo 2π (:func:`distance`, :func:`wrap`).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..core.record import frozen
+from .equations import Problem
+
+#: Two solutions closer than this (weighted, angles modulo 2π) are the same.
+DISTINCT = 1e-6
+
+
+@frozen
+class Solution:
+    """One solution of the position equations at an instant.
+
+    Attributes
+    ----------
+    q : ndarray, shape (n,)
+        All pair variables (driven ones included), angles in (−π, π].
+    name : str or None
+        A geometric name where the closed form defines one (e.g. ``front/up/no-flip``).
+    condition : float
+        cond(J) of the weighted rate equations there.
+    """
+
+    q: np.ndarray
+    name: str | None
+    condition: float
+
+
+@frozen
+class Solutions:
+    """The solutions at an instant, in a fixed order; ``complete`` is False for a numeric search."""
+
+    items: tuple
+    complete: bool
+    method: str
+
+
+def wrap(problem: Problem, q) -> np.ndarray:
+    """Angles of R and H pairs wrapped into (−π, π]; prismatic values unchanged."""
+    q = np.array(q, dtype=float)
+    for j, pair in enumerate(problem.linkage.pairs):
+        if pair.is_angular:
+            q[..., j] = -np.remainder(-q[..., j] + math.pi, 2 * math.pi) + math.pi
+    return q
+
+
+def distance(problem: Problem, a, b) -> float:
+    """Largest weighted difference between two configurations, angles modulo 2π."""
+    weights = problem.column_weights()
+    d = np.asarray(a, dtype=float) - np.asarray(b, dtype=float)
+    for j, pair in enumerate(problem.linkage.pairs):
+        if pair.is_angular:
+            d[..., j] = np.remainder(d[..., j] + math.pi, 2 * math.pi) - math.pi
+    return float(np.max(np.abs(d / weights), initial=0.0))
