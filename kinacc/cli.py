@@ -159,6 +159,8 @@ def main():
       kinacc compare fanuc --at 3.6
       kinacc solve four-bar --format json
       kinacc examples
+      kinacc examples four-bar --show > my-linkage.yaml   (a file to start from)
+      python -m kinacc compare fanuc                     (the same, as a module)
     """
 
 
