@@ -338,8 +338,8 @@ def branches(linkage, at, fmt):
 @click.option("--show", is_flag=True,
               help="Print the example's file, to copy and start from (needs NAME).")
 def examples(name, show):
-    """List the shipped linkages (use the NAME with solve or compare); with NAME, that
-    example's description and file."""
+    """List the shipped linkages (use the NAME with solve or compare). With NAME, that
+    example's description and file; with --show, the file itself, to copy."""
     with errors_to_status():
         from .input.catalog import describe, example, shipped
 

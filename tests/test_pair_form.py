@@ -206,11 +206,11 @@ def test_mutated_files_load_or_fail_cleanly(tmp_path, axis, link, name):
         assert len(result.stderr.strip().splitlines()) == 1
 
 
-def test_the_readme_example_runs(tmp_path):
-    """The README's pairs-form example is the shipped four-bar without the positions: the
-    same motion, so the same rates and accelerations."""
-    readme = (ROOT / "README.md").read_text()
-    start = readme.index("```yaml\nname: planar four-bar")
+def test_the_documented_example_runs(tmp_path):
+    """The pairs-form example of docs/format.md is the shipped four-bar without the positions:
+    the same motion, so the same rates and accelerations."""
+    readme = (ROOT / "docs" / "format.md").read_text()
+    start = readme.index("```yaml\n# file: four-bar-pairs.yaml\nname: planar four-bar")
     block = readme[start + len("```yaml\n"): readme.index("```", start + 8)]
     documented = analyse(*load(write(tmp_path, block)), at=[0.2, 0.7])
     shipped = analyse(*load(str(ROOT / "linkages" / "planar-four-bar.yaml")), at=[0.2, 0.7])
