@@ -157,7 +157,7 @@ def load(source: str):
 
     linkage, motion = loader.load(resolve(source))
     if linkage.reference is not None:
-        check_reference_closure(linkage, dict(enumerate(linkage.reference)))
+        check_reference_closure(linkage, linkage.reference)
     return linkage, motion
 
 

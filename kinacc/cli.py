@@ -347,16 +347,15 @@ def examples(name, show):
             if show:
                 raise click.UsageError("--show needs the NAME of an example, e.g. "
                                        "'kinacc examples fanuc --show'")
-            for stem, path in shipped().items():
-                click.echo(describe(stem, path))
+            for path in shipped().values():
+                click.echo(describe(path))
             return
         path = example(name)
         if show:
             with open(path, "rb") as handle:
                 sys.stdout.buffer.write(handle.read())
             return
-        stem = os.path.splitext(os.path.basename(path))[0]
-        click.echo(describe(stem, path))
+        click.echo(describe(path))
         click.echo(f"file: {path}")
         click.echo(f"start from a copy: kinacc examples {name} --show > my-linkage.yaml")
 

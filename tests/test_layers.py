@@ -62,11 +62,11 @@ def modules() -> dict:
     return found
 
 
-def imports(module: str, path: pathlib.Path) -> set:
-    """The kinacc modules ``module`` imports, anywhere in its source."""
+def imports(module: str, path: pathlib.Path, known) -> set:
+    """The kinacc modules ``module`` imports, anywhere in its source (``known``: every module
+    name of the package)."""
     is_package = path.name == "__init__.py"
     package = module.split(".") if is_package else module.split(".")[:-1]
-    known = modules()
     names = set()
     for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
         if isinstance(node, ast.Import):
@@ -80,12 +80,13 @@ def imports(module: str, path: pathlib.Path) -> set:
             if target.split(".")[0] != "kinacc":
                 continue
             # ``from kinacc.solve import wrist`` imports the module kinacc.solve.wrist
-            subs = {f"{target}.{a.name}" for a in node.names} & set(known)
+            subs = {f"{target}.{a.name}" for a in node.names} & known
             names |= subs or {target}
     return {n for n in names if n != module}
 
 
-GRAPH = {m: imports(m, p) for m, p in modules().items()}
+_MODULES = modules()
+GRAPH = {m: imports(m, p, set(_MODULES)) for m, p in _MODULES.items()}
 
 
 def test_every_package_of_kinacc_has_a_layer():

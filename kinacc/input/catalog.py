@@ -40,6 +40,23 @@ def shipped() -> dict:
     return {p.stem: p for p in sorted(folder.glob("*.yaml"))}
 
 
+def _shipped_file(name: str) -> str | None:
+    """The file of the shipped example ``name`` (a file stem or an alias), or None; a direct
+    look-up, no listing of the folder (the common case)."""
+    stem = ALIASES.get(name, name)
+    candidate = os.path.join(_folder(), stem + ".yaml")
+    if stem and os.sep not in stem and os.path.isfile(candidate):
+        return candidate
+    return None
+
+
+def _not_shipped(name: str, what: str) -> InputError:
+    """``'name' is WHAT (did you mean …?); run 'kinacc examples' for the list``."""
+    names = sorted(set(shipped()) | set(ALIASES))
+    return InputError(f"'{name}' is {what}{suggest(name, names)}; "
+                      "run 'kinacc examples' for the list")
+
+
 def example(name: str) -> str:
     """The file of the shipped example ``name`` (a file stem or an alias; not a path).
 
@@ -48,19 +65,18 @@ def example(name: str) -> str:
     InputError
         Not a shipped example's name (the message lists the near ones).
     """
-    stem = ALIASES.get(name, name)
-    candidate = os.path.join(_folder(), stem + ".yaml")
-    if stem and os.sep not in stem and os.path.isfile(candidate):
-        return candidate
-    names = sorted(set(shipped()) | set(ALIASES))
-    raise InputError(f"'{name}' is not a shipped example{suggest(name, names)}; "
-                     "run 'kinacc examples' for the list")
+    path = _shipped_file(name)
+    if path is None:
+        raise _not_shipped(name, "not a shipped example")
+    return path
 
 
-def describe(stem: str, path) -> str:
-    """``stem (alias): description`` of a shipped example, as ``kinacc examples`` lists it."""
+def describe(path) -> str:
+    """``stem (alias): description`` of a shipped example's file, as ``kinacc examples`` lists
+    it."""
     from .source import read_document
 
+    stem = os.path.splitext(os.path.basename(str(path)))[0]
     aliases = {s: alias for alias, s in ALIASES.items()}
     description = ""
     try:
@@ -83,11 +99,7 @@ def resolve(argument: str) -> str:
     """
     if os.path.exists(argument) or argument.endswith((".yaml", ".yml")) or os.sep in argument:
         return argument
-    stem = ALIASES.get(argument, argument)
-    candidate = os.path.join(_folder(), stem + ".yaml")
-    if stem and os.path.exists(candidate):  # a shipped example (the common case, no listing)
-        return candidate
-    examples = shipped()
-    names = sorted(set(examples) | set(ALIASES))
-    raise InputError(f"'{argument}' is neither a file nor a shipped example{suggest(argument, names)}; "
-                     "run 'kinacc examples' for the list")
+    path = _shipped_file(argument)
+    if path is None:
+        raise _not_shipped(argument, "neither a file nor a shipped example")
+    return path

@@ -273,13 +273,14 @@ def _failure(problem: Problem, result: NewtonResult, prescribed: Prescribed, wha
 REFERENCE_CLOSURE = 1e-9
 
 
-def check_reference_closure(linkage: Linkage, reference: dict, where=None) -> float:
+def check_reference_closure(linkage: Linkage, reference, where=None) -> float:
     """Loop-closure residual at the reference configuration a ``pairs:`` file draws; an input
     error above :data:`REFERENCE_CLOSURE` (raised by ``where.error``, or naming the linkage's
     file and key ``pairs`` when ``where`` is None).
 
     Every loop closes there by construction (:mod:`kinacc.input.pair_form`); this guards the
-    construction.
+    construction. ``reference[i]`` is pair i's value there (a sequence in pair order, as
+    :attr:`~kinacc.model.linkage.Linkage.reference`, or a mapping pair index → value).
 
     Returns
     -------
