@@ -383,9 +383,6 @@ def _motion(node: Located, linkage: Linkage, units: Units, reference=None) -> Mo
     grid = _grid(entries["time"], units)
     pose = None
     inputs = {}
-    if "end_effector" in entries and "inputs" in entries:
-        raise node.error("give either 'end_effector' (inverse analysis) or 'inputs' (driven "
-                         "pairs), not both")
     if "end_effector" in entries:
         if linkage.is_closed:
             raise entries["end_effector"].error("a closed linkage is driven through 'inputs', "
@@ -394,24 +391,27 @@ def _motion(node: Located, linkage: Linkage, units: Units, reference=None) -> Mo
             raise entries["end_effector"].error("inverse analysis of a serial arm needs the "
                                                 "'dh' form (it names the end-effector link)")
         pose = _pose(entries["end_effector"], units)
-    elif "inputs" in entries:
+    if "inputs" in entries:
         for name, cell in entries["inputs"].entries():
             if name not in linkage.pair_names:
                 raise cell.error(f"no pair named '{clip(name)}'{suggest(name, linkage.pair_names)}")
             index = linkage.pair_index(name)
             kind = "angle" if linkage.pairs[index].is_angular else "length"
             inputs[index] = expression(cell, kind, units)
-        if not linkage.is_closed and len(inputs) != len(linkage.pairs):
+        # with an end-effector task, driven pairs complete a redundant arm's task (the count
+        # is checked against the rank of the pose equations: kinacc.solve.mobility)
+        if pose is None and not linkage.is_closed and len(inputs) != len(linkage.pairs):
             missing = [p.name for i, p in enumerate(linkage.pairs) if i not in inputs]
             raise entries["inputs"].error(f"forward analysis of a serial chain drives every pair; "
                                           f"missing: {', '.join(missing)}")
-    else:
+    if "end_effector" not in entries and "inputs" not in entries:
         raise node.error("missing key 'end_effector' or 'inputs': what moves?")
     if "branch" in entries:
         branch = _branch(entries["branch"], linkage, units)
     else:
         branch = Branch(near=dict(reference)) if reference is not None else Branch()
-    lines = {"motion.inputs": entries["inputs"].line} if "inputs" in entries else {}
+    lines = {f"motion.{key}": entries[key].line for key in ("inputs", "end_effector")
+             if key in entries}
     return Motion(grid=grid, pose=pose, inputs=inputs, branch=branch, lines=lines)
 
 

@@ -194,6 +194,8 @@ def check_count(problem: Problem, prescribed: Prescribed, guess, motion=None,
         is found at all (the analysis then says it cannot assemble).
     """
     if not problem.linkage.is_closed:
+        if problem.constraints:
+            check_task(problem, motion, tol)
         return
     assemblies = free_assemblies(problem, prescribed, guess, tol)
     if not assemblies:
@@ -201,6 +203,63 @@ def check_count(problem: Problem, prescribed: Prescribed, guess, motion=None,
     Js, rank, _ = _generic(problem, prescribed, assemblies, tol)
     n_u = len(problem.unknown)
     _check_generic(problem, prescribed, Js, rank, n_u, motion, tol)  # rank_u = n_u: count only
+
+
+def check_task(problem: Problem, motion=None, tol: Tolerances = DEFAULT) -> None:
+    """A serial arm's end-effector task, with its driven pairs, determines the other pairs.
+
+    The pose equations ``J_u ω_u = V − J_in ω_in`` (``theory.md``, serial chain) determine the
+    n_u unknown pair rates only when ``J_u`` has full column rank. The generic ranks (the
+    largest at :data:`GENERIC_STARTS` seeded configurations, any configuration being an
+    assembly of an open chain) are r, of all pairs' columns — the number of independent task
+    equations — and r_u, of the unknown pairs' columns. With n_u > r the arm is redundant for
+    the task (a continuum of solutions, a self-motion): n_u − r more pairs must be prescribed
+    under ``inputs``. With n_u ≤ r but r_u < n_u, the driven pairs are ones the task already
+    fixes: other pairs must be chosen.
+
+    Raises
+    ------
+    InputError
+        With the counts and pairs that could be prescribed.
+    """
+    linkage = problem.linkage
+    n, unknown = len(linkage.pairs), list(problem.unknown)
+    rng = np.random.default_rng(GENERIC_SEED)
+    angular = np.array([p.is_angular for p in linkage.pairs])
+    Js = [weighted_jacobian(problem, np.where(angular, rng.uniform(-math.pi, math.pi, n),
+                                              rng.uniform(-1, 1, n) * linkage.length_scale))
+          for _ in range(GENERIC_STARTS)]
+    rank = max(numeric_rank(J, tol) for J in Js)
+    rank_u = max(numeric_rank(J[:, unknown], tol) for J in Js)
+    n_u = len(unknown)
+    if rank_u == n_u and n_u == rank:
+        return
+    lines = getattr(motion, "lines", {}) if motion is not None else {}
+    key = "motion.inputs" if "motion.inputs" in lines else "motion.end_effector"
+    where = {"file": linkage.source, "line": lines.get(key), "key": key}
+    names = linkage.pair_names
+    if n_u < rank:
+        k, spare = len(problem.known), n - rank
+        fix = ("remove 'inputs'" if spare == 0 else
+               f"drive at most {spare} pair{'s' if spare != 1 else ''}")
+        raise InputError(f"the end-effector task has {rank} independent equations and fixes "
+                         f"{rank} of the {n} pairs, but {k} {'is' if k == 1 else 'are'} driven "
+                         f"({_input_names(problem)}): the task over-determines the arm; {fix}",
+                         **where)
+    if n_u > rank:
+        extra = n_u - rank
+        hint = _suggest([J[:, unknown] for J in Js], extra, [names[i] for i in unknown], tol)
+        raise InputError(f"{n_u} unknown pair{'s' if n_u != 1 else ''} but {rank} independent "
+                         f"equation{'s' if rank != 1 else ''} of the end-effector task: a "
+                         f"continuum of solutions (the arm is redundant by {extra}); prescribe "
+                         f"{extra} more pair{'s' if extra != 1 else ''} under 'inputs' beside "
+                         f"'end_effector'" + hint.replace("could be the input", "will do"), **where)
+    free = n_u - rank_u
+    raise InputError(f"the end-effector task already fixes the inputs {_input_names(problem)}, "
+                     f"so {free} freedom{'s' if free != 1 else ''} "
+                     f"stay{'' if free != 1 else 's'} undetermined; "
+                     f"choose other inputs" + _suggest(Js, len(problem.known), names, tol)
+                     .replace("could be the input", "will do"), **where)
 
 
 def check_mobility(problem: Problem, q, prescribed: Prescribed, motion=None, guess=None,
