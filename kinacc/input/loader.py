@@ -45,13 +45,14 @@ from .values import PAIR_TYPES, expression, quantity, why_refused
 #: Largest deviation from orthonormality accepted for a rotation matrix (then re-orthonormalised).
 ROTATION_TOLERANCE = 1e-6
 
-_TOP = ("name", "description", "source", "units", "dh", "pairs", "links", "fixed", "tool", "base",
-        "motion")
+_TOP = ("name", "description", "source", "units", "dh", "pairs", "model", "links", "fixed", "tool",
+        "base", "motion")
 _BLANK = ("-", "–", "—", "")
 
 
-def load(path: str):
-    """Read the linkage file at ``path``.
+def load(path: str, urdf: str | None = None):
+    """Read the linkage file at ``path``; with ``urdf``, ``path`` holds the motion of that URDF
+    robot (``kinacc solve robot.urdf --motion motion.yaml``: :mod:`kinacc.input.urdf_form`).
 
     Returns
     -------
@@ -64,23 +65,36 @@ def load(path: str):
         Anything wrong with the file, with its place.
     """
     root = read_document(path)
-    return build(root)
+    return build(root, urdf)
 
 
-def build(root: Located):
+def build(root: Located, urdf: str | None = None):
     """Build the linkage and motion from a parsed document (see :func:`load`)."""
-    top = root.mapping(required=("name", "motion"), optional=_TOP)
-    if "units" not in top:
+    from .urdf_form import MOTION_DEFAULT_UNITS, check_motion_file
+
+    top = root.mapping(required=("motion",) if urdf else ("name", "motion"), optional=_TOP)
+    if urdf is not None:
+        check_motion_file(top, urdf)
+    if "units" not in top and urdf is None:
         raise root.error("missing key 'units' (e.g. units: {length: mm, angle: deg})")
-    units = _units(top["units"])
-    name = top["name"].text()
+    units = _units(top["units"]) if "units" in top else MOTION_DEFAULT_UNITS
+    name = top["name"].text() if "name" in top else None
     for free_text in ("description", "source"):
         if free_text in top:
             top[free_text].scalar()  # one value (text), not a list or mapping
-    if ("dh" in top) == ("pairs" in top):
-        raise root.error("give the linkage either as a 'dh' table or as 'pairs' (exactly one)")
-    reference = None
-    if "dh" in top:
+    forms = [key for key in ("dh", "pairs", "model") if key in top]
+    if len(forms) != 1 and urdf is None:
+        raise root.error("give the linkage either as a 'dh' table, as 'pairs' or as a "
+                         "'model' (exactly one)")
+    reference, limits = None, None
+    if urdf is not None or "model" in top:
+        from .urdf_form import model_linkage
+
+        chain = model_linkage(top, units, root, urdf)
+        pairs, links, fixed, end_link = chain.pairs, chain.links, chain.fixed, chain.end_effector
+        reference, limits = {i: 0.0 for i in range(len(pairs))}, chain.limits
+        name = name if name is not None else chain.robot
+    elif "dh" in top:
         for key in ("links", "fixed"):
             if key in top:
                 raise top[key].error(f"'{key}' belongs to the 'pairs' form; a 'dh' table names "
@@ -97,10 +111,12 @@ def build(root: Located):
                                                        top.get("fixed"), units, root)
         end_link = None
     tool = _transform(top["tool"], units) if "tool" in top else np.eye(4)
+    if limits is not None:
+        tool = chain.tool @ tool
     linkage = Linkage(name=name, length_unit=units.length, pairs=tuple(pairs), links=tuple(links),
                       fixed=fixed, end_effector=end_link, tool=tool, source=root.file,
                       reference=None if reference is None else
-                      tuple(reference[i] for i in range(len(pairs))))
+                      tuple(reference[i] for i in range(len(pairs))), limits=limits)
     if "tool" in top and linkage.is_closed:
         raise top["tool"].error("a closed linkage has no end-effector tool; remove 'tool'")
     motion = _motion(top["motion"], linkage, units, reference)
@@ -383,29 +399,35 @@ def _motion(node: Located, linkage: Linkage, units: Units, reference=None) -> Mo
     grid = _grid(entries["time"], units)
     pose = None
     inputs = {}
-    if "end_effector" in entries and "inputs" in entries:
+    both = "end_effector" in entries and "inputs" in entries
+    if both and (linkage.is_closed or len(linkage.pairs) <= 6):
         raise node.error("give either 'end_effector' (inverse analysis) or 'inputs' (driven "
-                         "pairs), not both")
+                         "pairs), not both (both only for a serial arm of more than 6 pairs)")
     if "end_effector" in entries:
         if linkage.is_closed:
             raise entries["end_effector"].error("a closed linkage is driven through 'inputs', "
                                                 "not by an end-effector motion")
-        if reference is not None:
+        if reference is not None and linkage.end_effector is None:
             raise entries["end_effector"].error("inverse analysis of a serial arm needs the "
                                                 "'dh' form (it names the end-effector link)")
         pose = _pose(entries["end_effector"], units)
-    elif "inputs" in entries:
+    if "inputs" in entries:
         for name, cell in entries["inputs"].entries():
             if name not in linkage.pair_names:
                 raise cell.error(f"no pair named '{clip(name)}'{suggest(name, linkage.pair_names)}")
             index = linkage.pair_index(name)
             kind = "angle" if linkage.pairs[index].is_angular else "length"
             inputs[index] = expression(cell, kind, units)
-        if not linkage.is_closed and len(inputs) != len(linkage.pairs):
+        if both and len(inputs) != len(linkage.pairs) - 6:
+            raise entries["inputs"].error(f"with the end-effector pose prescribed (6 conditions) "
+                                          f"a serial arm of {len(linkage.pairs)} pairs needs "
+                                          f"{len(linkage.pairs) - 6} under 'inputs'; got "
+                                          f"{len(inputs)}")
+        if not linkage.is_closed and not both and len(inputs) != len(linkage.pairs):
             missing = [p.name for i, p in enumerate(linkage.pairs) if i not in inputs]
             raise entries["inputs"].error(f"forward analysis of a serial chain drives every pair; "
                                           f"missing: {', '.join(missing)}")
-    else:
+    if not ("end_effector" in entries or "inputs" in entries):
         raise node.error("missing key 'end_effector' or 'inputs': what moves?")
     if "branch" in entries:
         branch = _branch(entries["branch"], linkage, units)

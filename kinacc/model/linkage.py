@@ -97,6 +97,9 @@ class Linkage:
     reference : tuple of float or None
         The configuration the file draws (``pairs:`` form): each pair's value in it, in file
         order; every loop closes there by construction. None for a DH table.
+    limits : tuple or None
+        Per pair, in file order, its range (an object with ``lower`` and ``upper``, radians or
+        lengths) or None; None for a linkage without limits (they come from a URDF ``<limit>``).
     """
 
     name: str
@@ -108,6 +111,7 @@ class Linkage:
     tool: np.ndarray = field(default_factory=lambda: np.eye(4))
     source: str = "<memory>"
     reference: tuple | None = None
+    limits: tuple | None = None
 
     # --- the graph, derived once -------------------------------------------------------
     def __post_init__(self):

@@ -1,0 +1,89 @@
+"""The ``model:`` form of a linkage file: the arm is a chain of a URDF robot description.
+
+    model: {urdf: PATH, base: LINK, tip: LINK}
+
+``PATH`` is relative to the linkage file; ``base`` defaults to the URDF's root link and ``tip``
+to the end of the tree below it when it does not branch. The file keeps its ``name`` (default:
+the URDF robot's name) and ``units`` (the URDF is in metres and radians; its lengths are
+converted to ``units.length``), which apply to the motion; ``tool`` and ``base`` place a tool
+frame on the tip link and the base link in the ground frame, as for a DH table.
+
+``kinacc solve robot.urdf --motion motion.yaml`` is the same with the URDF given on the command
+line: ``motion.yaml`` is a linkage file without the linkage (it may still hold ``model: {base,
+tip}``), whose ``name`` and ``units`` are optional (units default to metres and radians).
+The chain itself is built by :func:`kinacc.input.urdf.chain`.
+"""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+
+from ..core.errors import InputError
+from .units import LENGTH, Units
+
+#: Units of a ``--motion`` file that gives none: the URDF's own.
+MOTION_DEFAULT_UNITS = Units(length="m", angle="rad")
+
+_LINKAGE_KEYS = ("dh", "pairs", "links", "fixed")
+
+
+def is_urdf(path: str) -> bool:
+    """True for a robot description (a ``.urdf`` or ``.xml`` file) rather than a linkage file."""
+    return str(path).lower().endswith((".urdf", ".xml"))
+
+
+def check_motion_file(top: dict, urdf: str) -> None:
+    """A ``--motion`` file describes no linkage of its own (its ``model`` names no URDF)."""
+    for key in _LINKAGE_KEYS:
+        if key in top:
+            raise top[key].error(f"this file gives the motion of the URDF {urdf}; it cannot "
+                                 f"describe a linkage too ('{key}')")
+    if "model" in top and top["model"].is_mapping and "urdf" in top["model"].mapping(
+            optional=("urdf", "base", "tip")):
+        raise top["model"].error(f"the URDF is given on the command line ({urdf}); remove "
+                                 "'model.urdf' or run the linkage file alone")
+
+
+def model_linkage(top: dict, units: Units, root, urdf: str | None = None):
+    """The :class:`~kinacc.input.urdf.Chain` of ``model:`` (or of the command line's ``urdf``),
+    with the file's ``base`` transform applied to the drawing.
+
+    Raises
+    ------
+    InputError
+        Keys of other forms (``links``, ``fixed``), a missing or unreadable URDF (its own
+        file, line and element), unknown base or tip links.
+    """
+    from .loader import _transform
+    from .urdf import chain, read_robot
+
+    node = top.get("model")
+    entries = {}
+    if node is not None:
+        entries = node.mapping(required=() if urdf else ("urdf",), optional=("urdf", "base", "tip"))
+    for key in ("links", "fixed"):
+        if key in top:
+            raise top[key].error(f"'{key}' belongs to the 'pairs' form; a URDF model names its "
+                                 "links itself")
+    if urdf is None:
+        written = entries["urdf"].text()
+        folder = os.path.dirname(root.file)
+        path = written if os.path.isabs(written) else os.path.join(folder, written)
+        if not os.path.isfile(path):
+            raise entries["urdf"].error(f"no such URDF file: {path}" if not os.path.isdir(path)
+                                        else f"{path} is a directory, not a URDF file")
+    else:
+        path = urdf
+    robot = read_robot(path)
+    base = entries["base"].text() if "base" in entries else None
+    tip = entries["tip"].text() if "tip" in entries else None
+    factor = LENGTH["m"] / LENGTH[units.length]
+    frame = _transform(top["base"], units) if "base" in top else np.eye(4)
+    try:
+        return chain(robot, base, tip, factor, entries.get("base"), entries.get("tip"), frame)
+    except InputError as error:
+        if error.file is None:
+            error.file = root.file
+        raise
