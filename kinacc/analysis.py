@@ -133,9 +133,11 @@ class Result:
         return np.linalg.norm(self.adams, axis=-1)
 
 
-def load(source: str):
+def load(source: str, motion: str | None = None):
     """Read a linkage file: a path, or the name of a shipped example (``fanuc``, ``four-bar``,
-    a file stem of ``kinacc examples``), as the command line accepts it.
+    a file stem of ``kinacc examples``), as the command line accepts it; or a URDF robot
+    description (``.urdf``) with ``motion``, a linkage file holding its motion
+    (:mod:`kinacc.input.urdf_form`).
 
     The first stage of the pipeline: :func:`kinacc.input.catalog.resolve` finds the file,
     :func:`kinacc.input.loader.load` builds the model from it, and a linkage drawn in the
@@ -154,8 +156,10 @@ def load(source: str):
     """
     from .input import loader
     from .input.catalog import resolve
+    from .input.urdf_form import motion_source
 
-    linkage, motion = loader.load(resolve(source))
+    motion_file, urdf = motion_source(source, motion)
+    linkage, motion = loader.load(resolve(motion_file) if urdf is None else motion_file, urdf)
     if linkage.reference is not None:
         check_reference_closure(linkage, linkage.reference)
     return linkage, motion

@@ -62,8 +62,19 @@ def analysis_options(command):
     command = click.option("--branch", "branch", metavar="N|NAME",
                            help="Follow solution N (or the named one, e.g. front/up/no-flip) "
                                 "of 'kinacc branches' instead of the file's branch.")(command)
+    command = click.option("--strict-limits", "strict_limits", is_flag=True,
+                           help="A pair leaving its range (a URDF <limit>) is an error (exit "
+                                "status 1) instead of a warning.")(command)
+    command = motion_option(command)
     command = click.argument("linkage", metavar="NAME|FILE")(command)
     return command
+
+
+def motion_option(command):
+    """``--motion FILE``: the motion of a URDF given as NAME|FILE (docs/urdf.md)."""
+    return click.option("--motion", "motion", metavar="FILE", default=None,
+                        help="With a URDF robot description (.urdf) as FILE: the linkage file "
+                             "holding its motion (docs/urdf.md).")(command)
 
 
 def parse_branch(text):
@@ -171,15 +182,15 @@ def main():
               help="Also report the acceleration of points: O3 is the origin of link 3's frame, "
                    "O6+[0,0,80] a point of link 6 in its frame's coordinates, TCP the tool "
                    "frame's origin; comma-separated, repeatable. Table and JSON.")
-def solve(linkage, at, fmt, intervals, output, branch, allow_switch, plot, angle_unit, scale,
-          quiet, points):
+def solve(linkage, motion, strict_limits, at, fmt, intervals, output, branch, allow_switch, plot,
+          angle_unit, scale, quiet, points):
     """Full analysis of a linkage + motion file: pair positions, velocities, accelerations."""
     with errors_to_status():
         from .report import run
 
         run.solve(_request(linkage, at, fmt, intervals, branch, plot, angle_unit, scale, quiet,
                            points=tuple(points), allow_branch_switch=allow_switch,
-                           output=output))
+                           output=output, motion=motion, strict_limits=strict_limits))
 
 
 @main.command(epilog=EPILOG_COMPARE)
@@ -188,8 +199,8 @@ def solve(linkage, at, fmt, intervals, output, branch, allow_switch, plot, angle
 @click.option("--plot-components", type=click.Path(dir_okay=False), metavar="PATH",
               help="Also write a figure decomposing α# of each pair into its axial part (= α) "
                    "and the part E perpendicular to the axis.")
-def compare(linkage, at, fmt, intervals, output, branch, allow_switch, plot, angle_unit, scale,
-            quiet, plot_components):
+def compare(linkage, motion, strict_limits, at, fmt, intervals, output, branch, allow_switch, plot,
+            angle_unit, scale, quiet, plot_components):
     """Relative joint accelerations beside the Adams-style ones, and why they agree or differ.
 
     With --at, a table per instant; without, a summary over the whole motion: per pair the
@@ -200,7 +211,7 @@ def compare(linkage, at, fmt, intervals, output, branch, allow_switch, plot, ang
 
         run.compare(_request(linkage, at, fmt, intervals, branch, plot, angle_unit, scale, quiet,
                              plot_components=plot_components, allow_branch_switch=allow_switch,
-                             output=output))
+                             output=output, motion=motion, strict_limits=strict_limits))
 
 
 EPILOG_CHECK = """\b
@@ -213,6 +224,7 @@ Examples:
 
 @main.command(epilog=EPILOG_CHECK)
 @click.argument("linkage", metavar="NAME|FILE")
+@motion_option
 @click.option("--samples", type=click.IntRange(min=1), default=None, metavar="N",
               help="Take finite differences around at most N grid instants, spread evenly "
                    "(default 100; the residual and identities are checked at every instant).")
@@ -220,7 +232,7 @@ Examples:
               show_default=True, help="table for people; json for programs.")
 @click.option("--intervals", type=click.IntRange(min=1), metavar="N",
               help="Override the number of time intervals of the motion's grid.")
-def check(linkage, samples, fmt, intervals):
+def check(linkage, motion, samples, fmt, intervals):
     """Run the analysis and double-check it by independent routes: residuals, finite
     differences of positions and rates, rotation matrices instead of screws, and the identities
     of the Adams-style acceleration. Exit status 1 if any check fails."""
@@ -230,7 +242,7 @@ def check(linkage, samples, fmt, intervals):
         from .report import checks
         from .verify.check import DEFAULT_SAMPLES, verify
 
-        verification = verify(*load(linkage), intervals=intervals,
+        verification = verify(*load(linkage, motion), intervals=intervals,
                               samples=samples or DEFAULT_SAMPLES)
         if fmt == "json":
             sys.stdout.write(checks.to_json(verification))
@@ -263,6 +275,7 @@ def _column_option(ctx, param, values):
 @main.command(epilog=EPILOG_RECONCILE)
 @click.argument("linkage", metavar="NAME|FILE")
 @click.argument("export", metavar="EXPORT.csv")
+@motion_option
 @click.option("--column", "columns", multiple=True, metavar="PAIR=HEADER", callback=_column_option,
               help="Compare the column named HEADER with pair PAIR (repeatable). Columns named "
                    "as pairs need none.")
@@ -278,7 +291,7 @@ def _column_option(ctx, param, values):
               show_default=True, help="table for people; csv writes the relative values.")
 @click.option("--intervals", type=click.IntRange(min=1), metavar="N",
               help="Override the number of time intervals of the motion's grid.")
-def reconcile(linkage, export, columns, unit, time_column, slack, fmt, intervals):
+def reconcile(linkage, export, motion, columns, unit, time_column, slack, fmt, intervals):
     """Say what each column of a CSV of joint angular accelerations exported from a multibody
     program (Adams, SolidWorks Motion) is — the relative α, −α, |α| or the Adams-style |α#| —
     and print the relative values at the same instants."""
@@ -289,7 +302,7 @@ def reconcile(linkage, export, columns, unit, time_column, slack, fmt, intervals
         from .verify.reconcile import DEFAULT_SLACK, check_times, read_export
         from .verify.reconcile import reconcile as classify
 
-        model, motion = load(linkage)
+        model, motion = load(linkage, motion)
         table = read_export(export, model, columns, unit, time_column)
         check_times(table, motion.grid)
         result = analyse(model, motion, at=table.t, intervals=intervals)
@@ -312,17 +325,18 @@ Examples:
 
 @main.command(epilog=EPILOG_BRANCHES)
 @click.argument("linkage", metavar="NAME|FILE")
+@motion_option
 @click.option("--at", "at", type=float, default=None, metavar="T",
               help="The instant (s); default: the start of the motion.")
 @click.option("--format", "fmt", type=click.Choice(("table", "json")), default="table",
               show_default=True)
-def branches(linkage, at, fmt):
+def branches(linkage, motion, at, fmt):
     """Every solution of the position equations at an instant; the followed one is marked."""
     with errors_to_status():
         from .analysis import branches as branch_listing
         from .analysis import load
 
-        listing = branch_listing(*load(linkage), at=at)
+        listing = branch_listing(*load(linkage, motion), at=at)
         if fmt == "json":
             import json
 
@@ -331,6 +345,42 @@ def branches(linkage, at, fmt):
             from .report.table import branch_table, render
 
             render([branch_table(listing)])
+
+
+EPILOG_EXPORT_DH = """\b
+Examples:
+  kinacc export-dh arm.urdf
+  kinacc export-dh ur5_robot.urdf --tip tool0 --convention distal > ur5-dh.yaml
+  kinacc export-dh fanuc --convention distal
+"""
+
+
+@main.command("export-dh", epilog=EPILOG_EXPORT_DH)
+@click.argument("source", metavar="FILE.urdf|NAME|FILE")
+@click.option("--convention", type=click.Choice(("proximal", "distal")), default="proximal",
+              show_default=True, help="proximal (Craig, modified) or distal (classic) DH.")
+@click.option("--base", "base", metavar="LINK", help="URDF: the first link of the chain "
+              "(default: the root link).")
+@click.option("--tip", "tip", metavar="LINK", help="URDF: the last link of the chain (default: "
+              "the end of the tree, if it does not branch).")
+def export_dh(source, convention, base, tip):
+    """Print the Denavit-Hartenberg table of a serial chain (a URDF's, or a linkage file's) as
+    a linkage file in the dh: form, with the base and tool frames it needs."""
+    with errors_to_status():
+        from .derive.dh import dh_table
+        from .input.urdf_form import is_urdf, urdf_linkage
+        from .report.dh import to_yaml
+
+        if is_urdf(source):
+            linkage = urdf_linkage(source, base, tip)
+        else:
+            if base is not None or tip is not None:
+                raise click.UsageError("--base and --tip choose the chain of a URDF; "
+                                       f"{source} is a linkage file")
+            from .analysis import load
+
+            linkage = load(source)[0]
+        sys.stdout.write(to_yaml(dh_table(linkage, convention), linkage, os.path.basename(source)))
 
 
 @main.command(epilog=EPILOG_EXAMPLES)

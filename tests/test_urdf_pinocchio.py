@@ -15,8 +15,8 @@ import pytest
 
 pin = pytest.importorskip("pinocchio")
 
-from kinacc.analysis import analyse, load  # noqa: E402
-from kinacc.solve.kinematics import link_poses  # noqa: E402
+from kinacc.analysis import analyse, load
+from kinacc.solve.kinematics import link_poses
 
 TOL = 1e-10
 

@@ -34,6 +34,26 @@ def is_urdf(path: str) -> bool:
     return str(path).lower().endswith((".urdf", ".xml"))
 
 
+def motion_source(source: str, motion: str | None):
+    """``(linkage file, urdf)`` for a command's NAME|FILE and ``--motion``: the file itself and
+    None, or the ``--motion`` file and the URDF it moves.
+
+    Raises
+    ------
+    InputError
+        A URDF without ``--motion``, or ``--motion`` with a linkage file (which has its own).
+    """
+    if is_urdf(source):
+        if motion is None:
+            raise InputError("a URDF describes the robot, not its motion: give the motion with "
+                             "--motion FILE (see docs/urdf.md)", file=str(source))
+        return motion, source
+    if motion is not None:
+        raise InputError(f"--motion goes with a URDF robot description (.urdf); {source} is a "
+                         "linkage file with its own motion")
+    return source, None
+
+
 def check_motion_file(top: dict, urdf: str) -> None:
     """A ``--motion`` file describes no linkage of its own (its ``model`` names no URDF)."""
     for key in _LINKAGE_KEYS:
@@ -87,3 +107,15 @@ def model_linkage(top: dict, units: Units, root, urdf: str | None = None):
         if error.file is None:
             error.file = root.file
         raise
+
+
+def urdf_linkage(path: str, base: str | None = None, tip: str | None = None):
+    """The :class:`~kinacc.model.linkage.Linkage` of the chain ``base`` → ``tip`` of the URDF at
+    ``path``, in metres and radians, without a motion (``kinacc export-dh``)."""
+    from ..model.linkage import Linkage
+    from .urdf import chain, read_robot
+
+    arm = chain(read_robot(path), base, tip)
+    return Linkage(name=arm.robot, length_unit="m", pairs=arm.pairs, links=arm.links,
+                   fixed=arm.fixed, end_effector=arm.end_effector, tool=arm.tool,
+                   source=str(path), reference=(0.0,) * len(arm.pairs), limits=arm.limits)

@@ -33,6 +33,8 @@ class Request:
     quiet: bool = False
     points: tuple = ()
     output: str | None = None
+    motion: str | None = None
+    strict_limits: bool = False
 
 
 def _prepare(request: Request):
@@ -58,7 +60,7 @@ def _prepare(request: Request):
         if os.path.isfile(path) and os.path.exists(request.output) and os.path.samefile(path, request.output):
             raise InputError("--output is the linkage file itself; give another file name",
                              file=request.output)
-    linkage, motion = load(path)
+    linkage, motion = load(path, request.motion)
     return linkage, motion
 
 
@@ -105,6 +107,40 @@ def _analyse(request: Request, linkage, motion, want_history: bool, stream: bool
     return result, history
 
 
+def _watch_limits(request: Request, linkage, result):
+    """Pairs leaving their range (URDF ``<limit>``, :mod:`kinacc.derive.limits`): a warning on
+    stderr, or with ``--strict-limits`` an error. A streamed result (an iterator of pieces) is
+    watched as it is written; the warnings follow it."""
+    if not linkage.limits:
+        return result
+    from ..derive.limits import LimitWatch
+
+    watch = LimitWatch(linkage)
+    if not watch.active:
+        return result
+
+    def report():
+        if request.strict_limits:
+            watch.raise_first()
+        for line in watch.messages():
+            print(f"kinacc: warning: {line}", file=sys.stderr)
+
+    if hasattr(result, "t"):
+        watch.see(result.t, result.q)
+        report()
+        return result
+
+    def watched():
+        for piece in result:
+            watch.see(piece.t, piece.q)
+            if request.strict_limits:
+                watch.raise_first()
+            yield piece
+        report()
+
+    return watched()
+
+
 def _warn_switches(result) -> None:
     for switch in result.branch_switches:
         print(f"kinacc: warning: at t ≈ {switch.t:.6g} s: {switch.message()}", file=sys.stderr)
@@ -141,6 +177,7 @@ def compare(request: Request) -> None:
     want_history = bool(request.plot or request.plot_components)
     stream = request.fmt != "table" and not want_history
     result, history = _analyse(request, linkage, motion, want_history, stream)
+    result = _watch_limits(request, linkage, result)
     marks = result if request.at else None
     if want_history:
         from .plot import compare_figure, components_figure, save
@@ -175,6 +212,7 @@ def solve(request: Request) -> None:
         specs = parse_points(request.points, linkage)
     stream = request.fmt != "table" and not request.plot
     result, history = _analyse(request, linkage, motion, bool(request.plot), stream)
+    result = _watch_limits(request, linkage, result)
     if request.plot:
         from .plot import save, solve_figure
 
