@@ -7,8 +7,9 @@ Conventions of the documents (README.md and docs/*.md):
   temporary directory, COLUMNS=100) and the rest of the block is what it prints — stdout, then
   stderr; with ``> FILE`` at the end, stdout goes to FILE and the block shows stderr. Lines are
   compared after stripping trailing spaces; a line ``…`` stands for any number of lines;
-* a fenced block whose first line is ``# file: NAME`` is written to NAME in that directory
-  before the document's commands run (a document can define the files its examples use);
+* a fenced block whose first line is ``# file: NAME`` (XML: ``<!-- file: NAME -->``) is written
+  to NAME in that directory before the document's commands run (a document can define the
+  files its examples use);
 * ``>>>`` examples of docs/library.md and the README are doctests.
 """
 
@@ -37,12 +38,15 @@ def blocks(path: pathlib.Path):
 
 
 def file_blocks(path):
-    """Name → text of the ``# file: NAME`` blocks of a document."""
+    """Name → text of the ``# file: NAME`` blocks of a document (in XML, whose comments are
+    not ``#``, the first line is ``<!-- file: NAME -->``)."""
     found = {}
     for _, body in blocks(path):
         first = body.split("\n", 1)[0]
         if first.startswith("# file: "):
             found[first[len("# file: "):].strip()] = body
+        elif first.startswith("<!-- file: ") and first.endswith(" -->"):
+            found[first[len("<!-- file: "):-len(" -->")].strip()] = body
     return found
 
 

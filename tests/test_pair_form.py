@@ -157,7 +157,7 @@ def test_links_not_connected_to_the_ground(tmp_path):
 
 def test_dh_and_pairs_keys_do_not_mix(tmp_path):
     text = four_bar().replace("fixed: ground", "fixed: ground\ndh: {convention: distal, rows: []}")
-    assert "either as a 'dh' table or as 'pairs'" in _fails(tmp_path, text)
+    assert "either as a 'dh' table, as 'pairs' or as a 'model'" in _fails(tmp_path, text)
     spherical = (ROOT / "linkages" / "spherical-four-bar.yaml").read_text()
     message = _fails(tmp_path, spherical.replace("units:", "fixed: '4'\nunits:"))
     assert "'fixed' belongs to the 'pairs' form" in message

@@ -12,8 +12,9 @@ The DH frames sit on these normals:
   i on line i at ``f_i`` with x along the normal to line i+1;
 * **distal** (classic: ``T_{i-1,i} = RotZ(θ_i) TransZ(d_i) TransX(a_i) RotX(α_i)``): frame i on
   line i+1 at ``g_i`` with x along the normal from line i;
-* in both, frame 0 is on line 1 at the foot of the ground origin (``a_0 = α_0 = 0``) and frame n
-  on line n at the foot of the end-effector origin (:func:`dh_table`).
+* in both, frame 0 is on line 1 at the foot of the ground origin (``a_0 = α_0 = 0``); frame n
+  is on line n at the foot of the end-effector origin (proximal) or, distal, at the
+  end-effector origin with ``a_n`` its distance from line n (:func:`dh_table`).
 
 Then ``θ_i = q_i + (angle from x_{i-1} to x_i about the joint axis)`` and ``d_i`` is the offset
 along it between the feet (for a P pair, ``d_i = q_i + offset``). Frame 0 in the ground frame is
@@ -154,18 +155,29 @@ def dh_table(linkage, convention: str) -> Table:
         normals.append(N)
         ref, prev_x = N[1], N[2]
     xE = _perpendicular((end[:3, 0], end[:3, 1]), z[-1])
+    last_a, last_alpha, zE = 0.0, 0.0, z[-1]
+    reach = end[:3, 3] - pE
+    if convention == "distal" and np.linalg.norm(reach) > eps:
+        # the distal row n may carry the end-effector's offset from the last axis: a_n along
+        # x_n towards the end-effector origin, and α_n if its z is perpendicular to x_n
+        xE = reach / np.linalg.norm(reach)
+        last_a = float(np.linalg.norm(reach))
+        if abs(float(end[:3, 2] @ xE)) < 1e-9:
+            last_alpha = math.atan2(float(np.cross(z[-1], end[:3, 2]) @ xE), float(z[-1] @ end[:3, 2]))
+            zE = end[:3, 2] - float(end[:3, 2] @ xE) * xE
+            zE /= np.linalg.norm(zE)
     xs = [x0] + [N[2] for N in normals] + [xE]               # x of frames 0 … n
     rows = []
     for i in range(n):                                      # row i + 1 (pair i in file order)
         start = p0 if i == 0 else normals[i - 1][1]         # where the axis is entered
         foot = normals[i][0] if i < n - 1 else pE           # where it is left
-        a, alpha = (normals[i][3], normals[i][4]) if i < n - 1 else (0.0, 0.0)
+        a, alpha = (normals[i][3], normals[i][4]) if i < n - 1 else (last_a, last_alpha)
         theta = _angle(xs[i], xs[i + 1], z[i])
         d = float((foot - start) @ z[i])
         pair = linkage.pairs[i]
         rows.append(Row(pair.name, pair.kind, _clean(theta, 1e-13), _clean(d, eps),
                         _clean(a, eps), _clean(alpha, 1e-13)))
-    # Both conventions share these frames 0 and n, and so these numbers: a proximal row i holds
-    # a_i, α_i "as printed" (used by row i + 1), a distal row its own a_i, α_i.
-    base, last = _frame(x0, z[0], p0), _frame(xE, z[-1], pE)
+    # Both conventions share frame 0, and so these numbers (a proximal row i holds a_i, α_i "as
+    # printed", used by row i + 1; a distal row its own a_i, α_i) but for the distal last row.
+    base, last = _frame(x0, z[0], p0), _frame(xE, zE, pE + last_a * xE)
     return Table(convention, tuple(rows), base, invert(last) @ end)
