@@ -21,7 +21,7 @@ The library follows Pinocchio's Model/Data split: :func:`load` gives the model (
 :class:`~kinacc.model.linkage.Linkage` and :class:`~kinacc.model.motion.Motion`), the
 analysis returns its data (a :class:`Result` of arrays over the samples).
 
-* :func:`load` — read a linkage file (or a shipped example by name);
+* :func:`load` — read a linkage file (or a shipped example by name, or a URDF and its motion);
 * :func:`analyse` — the full pipeline → :class:`Result` (``t``, ``q``, ``qd``, ``qdd``,
   ``screws``, ``adams``; derived: ``axes``, ``difference``, ``twists``, ``condition``, …);
 * :func:`branches` — every solution of the position equations at an instant;
@@ -39,16 +39,17 @@ __version__ = "0.1.0"
 __all__ = ["Result", "analyse", "branches", "check", "load"]
 
 
-def load(source):
+def load(source, motion=None):
     """Read a linkage file: a path, or a shipped example's name as ``kinacc examples`` lists
-    it (``"fanuc"``, ``"four-bar"``, ``"puma560"``, …).
+    it (``"fanuc"``, ``"four-bar"``, ``"puma560"``, …); or a URDF (``"robot.urdf"``) with
+    ``motion``, the linkage file holding its motion (``docs/urdf.md``).
 
     Returns ``(linkage, motion)``; raises :class:`~kinacc.core.errors.InputError` naming the
     file, line and key of anything wrong. See :func:`kinacc.analysis.load`.
     """
     from .analysis import load as _load
 
-    return _load(source)
+    return _load(source, motion)
 
 
 def analyse(linkage, motion, at=None, intervals=None, **options):

@@ -360,3 +360,20 @@ def test_export_dh_refuses_what_has_no_table(arm):
     fixed_only = run("export-dh", arm / "arm.urdf", "--base", "forearm")
     assert fixed_only.exit_code == 2
     assert "the chain from 'forearm' to 'tool' has no movable joint" in fixed_only.stderr
+
+
+def test_base_places_the_urdf_base_link_in_the_ground_frame(arm):
+    (arm / "placed.yaml").write_text("""name: placed arm
+units: {length: mm, angle: rad}
+base: {translation: [100, 0, 50], rotation: {rpy: [0, 0, pi/2]}}
+model: {urdf: arm.urdf}
+motion:
+  time: {start: 0, stop: 2, intervals: 10}
+  inputs: {waist: 0.5*t, shoulder: 0.8*sin(pi*t/2), elbow: 1.2*t}
+""")
+    linkage, motion = load(str(arm / "placed.yaml"))
+    result = analyse(linkage, motion)
+    T = link_poses(linkage, result.q)[linkage.end_effector] @ linkage.tool
+    p = tip_closed_form(result.q) * 1000
+    turned = np.stack([-p[:, 1], p[:, 0], p[:, 2]], -1) + [100, 0, 50]   # RotZ(π/2), then shift
+    np.testing.assert_allclose(T[:, :3, 3], turned, atol=1e-10)

@@ -237,3 +237,31 @@ motion:
         p_k = target[k][:3, 3]
         np.testing.assert_allclose(twist[3:], V[k][:3], atol=1e-9)
         np.testing.assert_allclose(twist[:3], V[k][3:] + np.cross(V[k][:3], p_k), atol=1e-9)
+
+
+@pytest.mark.parametrize("key", sorted(ROBOTS))
+@pytest.mark.parametrize("convention", ["proximal", "distal"])
+def test_export_dh_of_real_robots_has_their_kinematics(tmp_path, key, convention):
+    """The DH file export-dh writes for each robot, loaded back, puts the tip where Pinocchio
+    does (to 1e-9: the file's numbers have 12 significant digits)."""
+    from click.testing import CliRunner
+
+    from kinacc.cli import main
+    from kinacc.input.loader import load as load_file
+
+    relative, base, tip = ROBOTS[key]
+    urdf = robot_file(relative)
+    run = CliRunner().invoke(main, ["export-dh", str(urdf), "--base", base, "--tip", tip,
+                                    "--convention", convention])
+    assert run.exit_code == 0, run.output
+    (tmp_path / "dh.yaml").write_text(run.stdout)
+    dh, _ = load_file(str(tmp_path / "dh.yaml"))
+    model = pin.buildModelFromUrdf(str(urdf))
+    data = model.createData()
+    names = list(dh.pair_names)
+    fid = model.getFrameId(tip)
+    for q in np.random.default_rng(7).uniform(-2.5, 2.5, (20, len(names))):
+        Q, _, _ = pinocchio_state(model, names, q, q, q)
+        pin.framesForwardKinematics(model, data, Q)
+        T = link_poses(dh, q[None, :])[dh.end_effector][0] @ dh.tool
+        assert np.abs(T - data.oMf[fid].homogeneous).max() < 1e-9

@@ -6,6 +6,8 @@
 * :mod:`.values` — typed cells: constants and expressions with units, pair types;
 * :mod:`.loader` — the linkage file (DH table or ``pairs:``) and its motion → Linkage, Motion;
 * :mod:`.pair_form` — the ``pairs:`` form: axes and points of an assembled drawing → pairs;
+* :mod:`.urdf` — URDF robot descriptions, read safely (defusedxml); a chain → pairs;
+* :mod:`.urdf_form` — the ``model:`` form (a URDF chain) and ``--motion`` files;
 * :mod:`.catalog` — the shipped examples and how a NAME|FILE argument resolves;
 * :mod:`.limits` — documented ceilings of one run (light: the CLI imports it first).
 

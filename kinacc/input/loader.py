@@ -90,7 +90,8 @@ def build(root: Located, urdf: str | None = None):
     if urdf is not None or "model" in top:
         from .urdf_form import model_linkage
 
-        chain = model_linkage(top, units, root, urdf)
+        placement = _transform(top["base"], units) if "base" in top else None
+        chain = model_linkage(top, units, root, urdf, placement)
         pairs, links, fixed, end_link = chain.pairs, chain.links, chain.fixed, chain.end_effector
         reference, limits = {i: 0.0 for i in range(len(pairs))}, chain.limits
         name = name if name is not None else chain.robot

@@ -18,8 +18,6 @@ from __future__ import annotations
 
 import os
 
-import numpy as np
-
 from ..core.errors import InputError
 from .units import LENGTH, Units
 
@@ -66,9 +64,9 @@ def check_motion_file(top: dict, urdf: str) -> None:
                                  "'model.urdf' or run the linkage file alone")
 
 
-def model_linkage(top: dict, units: Units, root, urdf: str | None = None):
+def model_linkage(top: dict, units: Units, root, urdf: str | None = None, placement=None):
     """The :class:`~kinacc.input.urdf.Chain` of ``model:`` (or of the command line's ``urdf``),
-    with the file's ``base`` transform applied to the drawing.
+    drawn with the base link at ``placement`` (the file's ``base`` transform; default identity).
 
     Raises
     ------
@@ -76,7 +74,6 @@ def model_linkage(top: dict, units: Units, root, urdf: str | None = None):
         Keys of other forms (``links``, ``fixed``), a missing or unreadable URDF (its own
         file, line and element), unknown base or tip links.
     """
-    from .loader import _transform
     from .urdf import chain, read_robot
 
     node = top.get("model")
@@ -100,9 +97,8 @@ def model_linkage(top: dict, units: Units, root, urdf: str | None = None):
     base = entries["base"].text() if "base" in entries else None
     tip = entries["tip"].text() if "tip" in entries else None
     factor = LENGTH["m"] / LENGTH[units.length]
-    frame = _transform(top["base"], units) if "base" in top else np.eye(4)
     try:
-        return chain(robot, base, tip, factor, entries.get("base"), entries.get("tip"), frame)
+        return chain(robot, base, tip, factor, entries.get("base"), entries.get("tip"), placement)
     except InputError as error:
         if error.file is None:
             error.file = root.file

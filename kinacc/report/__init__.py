@@ -6,6 +6,7 @@ sequences without click.
   contract, streamed); figures (matplotlib, imported only here);
 * :mod:`.checks`, :mod:`.reconciliation` — ``check`` and ``reconcile`` reports;
 * :mod:`.adams_functions` — the Adams function expressions of the relative acceleration;
+* :mod:`.dh` — ``export-dh``: a DH table written as a linkage file;
 * :mod:`.display`, :mod:`.progress`, :mod:`.atomic` — display units, the progress bar, output
   files written whole or not at all.
 
