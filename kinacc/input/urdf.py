@@ -111,8 +111,9 @@ class Robot:
 class Chain:
     """The chain from ``base`` to ``tip`` as a linkage drawn in the zero pose.
 
-    ``pairs``, ``links``, ``fixed``, ``end_effector``, ``tool`` and ``limits`` are what
-    :class:`~kinacc.model.linkage.Linkage` takes; ``reference`` is every pair at 0.
+    ``pairs``, ``links``, ``fixed``, ``end_effector``, ``tool`` and ``limits`` (per pair, a
+    :class:`JointLimit` or None) are what :class:`~kinacc.model.linkage.Linkage` takes; the
+    drawing is the zero pose, so every pair's reference value is 0.
     """
 
     robot: str
@@ -275,6 +276,21 @@ def _robot(root: Element, file: str) -> Robot:
     if len(roots) != 1:
         raise error(root, "<robot>", "the links do not form one tree (a joint cycle, or links "
                     f"no joint connects: {', '.join(clip(r) for r in roots[:4])})")
+    below = {}
+    for joint in joints.values():
+        below.setdefault(joint.parent, []).append(joint.child)
+    reached, frontier = {roots[0]}, [roots[0]]
+    while frontier:
+        for child in below.get(frontier.pop(), ()):
+            if child not in reached:
+                reached.add(child)
+                frontier.append(child)
+    lost = [link for link in links if link not in reached]
+    if lost:
+        joint = joints[children[lost[0]]]
+        raise robot.error(joint.line, f"joint '{clip(joint.name)}'", "the joints form a cycle "
+                          f"(through link{'s' * (len(lost) > 1)} "
+                          f"{', '.join(clip(x) for x in lost[:4])}); a URDF is a tree")
     return robot
 
 
