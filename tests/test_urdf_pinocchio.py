@@ -265,3 +265,14 @@ def test_export_dh_of_real_robots_has_their_kinematics(tmp_path, key, convention
         pin.framesForwardKinematics(model, data, Q)
         T = link_poses(dh, q[None, :])[dh.end_effector][0] @ dh.tool
         assert np.abs(T - data.oMf[fid].homogeneous).max() < 1e-9
+
+
+def test_panda_inverse_task_passes_kinacc_check(tmp_path):
+    from click.testing import CliRunner
+
+    from kinacc.cli import main
+
+    test_panda_tip_pose_with_one_prescribed_pair(tmp_path)
+    run = CliRunner().invoke(main, ["check", str(tmp_path / "panda.yaml"), "--samples", "10"])
+    assert run.exit_code == 0, run.output
+    assert "all 8 checks pass" in run.output
