@@ -155,8 +155,7 @@ def load(source: str, motion: str | None = None):
         An unknown name, an unreadable file, anything wrong in it (with file, line and key).
     """
     from .input import loader
-    from .input.catalog import resolve
-    from .input.urdf_form import motion_source
+    from .input.catalog import motion_source, resolve
 
     motion_file, urdf = motion_source(source, motion)
     linkage, motion = loader.load(resolve(motion_file) if urdf is None else motion_file, urdf)

@@ -368,7 +368,8 @@ def export_dh(source, convention, base, tip):
     a linkage file in the dh: form, with the base and tool frames it needs."""
     with errors_to_status():
         from .derive.dh import dh_table
-        from .input.urdf_form import is_urdf, urdf_linkage
+        from .input.catalog import is_urdf
+        from .input.urdf_form import urdf_linkage
         from .report.dh import to_yaml
 
         if is_urdf(source):

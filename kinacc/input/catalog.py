@@ -1,7 +1,9 @@
 """The shipped example linkages (``linkages/*.yaml``) and how a NAME|FILE argument resolves.
 
 A name is a file stem (``fanuc-200ib``) or one of the short :data:`ALIASES`; anything that
-names an existing path, or ends in ``.yaml``/``.yml``, is a file.
+names an existing path, or ends in ``.yaml``/``.yml``, is a file. A URDF robot description
+(``.urdf``, ``.xml``) comes with ``--motion``, the linkage file of its motion
+(:func:`motion_source`).
 """
 
 from __future__ import annotations
@@ -103,3 +105,28 @@ def resolve(argument: str) -> str:
     if path is None:
         raise _not_shipped(argument, "neither a file nor a shipped example")
     return path
+
+
+def is_urdf(path: str) -> bool:
+    """True for a robot description (a ``.urdf`` or ``.xml`` file) rather than a linkage file."""
+    return str(path).lower().endswith((".urdf", ".xml"))
+
+
+def motion_source(source: str, motion: str | None):
+    """``(linkage file, urdf)`` for a command's NAME|FILE and ``--motion``: the file itself and
+    None, or the ``--motion`` file and the URDF it moves.
+
+    Raises
+    ------
+    InputError
+        A URDF without ``--motion``, or ``--motion`` with a linkage file (which has its own).
+    """
+    if is_urdf(source):
+        if motion is None:
+            raise InputError("a URDF describes the robot, not its motion: give the motion with "
+                             "--motion FILE (see docs/urdf.md)", file=str(source))
+        return motion, source
+    if motion is not None:
+        raise InputError(f"--motion goes with a URDF robot description (.urdf); {source} is a "
+                         "linkage file with its own motion")
+    return source, None

@@ -70,14 +70,14 @@ def load(path: str, urdf: str | None = None):
 
 def build(root: Located, urdf: str | None = None):
     """Build the linkage and motion from a parsed document (see :func:`load`)."""
-    from .urdf_form import MOTION_DEFAULT_UNITS, check_motion_file
-
     top = root.mapping(required=("motion",) if urdf else ("name", "motion"), optional=_TOP)
-    if urdf is not None:
+    if urdf is not None:    # a --motion file: units default to the URDF's metres and radians
+        from .urdf_form import check_motion_file
+
         check_motion_file(top, urdf)
-    if "units" not in top and urdf is None:
+    elif "units" not in top:
         raise root.error("missing key 'units' (e.g. units: {length: mm, angle: deg})")
-    units = _units(top["units"]) if "units" in top else MOTION_DEFAULT_UNITS
+    units = _units(top["units"]) if "units" in top else Units(length="m", angle="rad")
     name = top["name"].text() if "name" in top else None
     for free_text in ("description", "source"):
         if free_text in top:

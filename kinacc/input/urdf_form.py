@@ -21,35 +21,7 @@ import os
 from ..core.errors import InputError
 from .units import LENGTH, Units
 
-#: Units of a ``--motion`` file that gives none: the URDF's own.
-MOTION_DEFAULT_UNITS = Units(length="m", angle="rad")
-
 _LINKAGE_KEYS = ("dh", "pairs", "links", "fixed")
-
-
-def is_urdf(path: str) -> bool:
-    """True for a robot description (a ``.urdf`` or ``.xml`` file) rather than a linkage file."""
-    return str(path).lower().endswith((".urdf", ".xml"))
-
-
-def motion_source(source: str, motion: str | None):
-    """``(linkage file, urdf)`` for a command's NAME|FILE and ``--motion``: the file itself and
-    None, or the ``--motion`` file and the URDF it moves.
-
-    Raises
-    ------
-    InputError
-        A URDF without ``--motion``, or ``--motion`` with a linkage file (which has its own).
-    """
-    if is_urdf(source):
-        if motion is None:
-            raise InputError("a URDF describes the robot, not its motion: give the motion with "
-                             "--motion FILE (see docs/urdf.md)", file=str(source))
-        return motion, source
-    if motion is not None:
-        raise InputError(f"--motion goes with a URDF robot description (.urdf); {source} is a "
-                         "linkage file with its own motion")
-    return source, None
 
 
 def check_motion_file(top: dict, urdf: str) -> None:
