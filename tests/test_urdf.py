@@ -150,18 +150,6 @@ def test_reconcile_takes_a_urdf_with_its_motion(arm):
     assert "shoulder" in result.stdout
 
 
-def test_inverse_analysis_of_the_arm_is_not_possible_with_three_joints(arm):
-    """A tip pose (6 conditions) on a 3-joint arm: refused with the pair count, exit 2."""
-    (arm / "pose.yaml").write_text("""motion:
-  time: {start: 0, stop: 1, intervals: 4}
-  end_effector: {position: [0.7, 0, 0.3], orientation: {rpy: [0, 0, 0]}}
-  inputs: {waist: 0}
-""")
-    result = run("solve", arm / "arm.urdf", "--motion", arm / "pose.yaml")
-    assert result.exit_code == 2
-    assert "not both" in result.stderr
-
-
 def test_limits_are_warned_and_strict_limits_makes_them_an_error(arm):
     (arm / "far.yaml").write_text(MOTION.replace("elbow: 1.2*t", "elbow: 1.5*t"))
     warned = run("solve", arm / "arm.urdf", "--motion", arm / "far.yaml", "--format", "csv")

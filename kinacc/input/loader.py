@@ -86,7 +86,7 @@ def build(root: Located, urdf: str | None = None):
     if len(forms) != 1 and urdf is None:
         raise root.error("give the linkage either as a 'dh' table, as 'pairs' or as a "
                          "'model' (exactly one)")
-    reference, limits = None, None
+    reference, limits, chain = None, None, None
     if urdf is not None or "model" in top:
         from .urdf_form import model_linkage
 
@@ -112,7 +112,7 @@ def build(root: Located, urdf: str | None = None):
                                                        top.get("fixed"), units, root)
         end_link = None
     tool = _transform(top["tool"], units) if "tool" in top else np.eye(4)
-    if limits is not None:
+    if chain is not None:   # the URDF tip frame, then the file's tool on it
         tool = chain.tool @ tool
     linkage = Linkage(name=name, length_unit=units.length, pairs=tuple(pairs), links=tuple(links),
                       fixed=fixed, end_effector=end_link, tool=tool, source=root.file,
@@ -400,10 +400,6 @@ def _motion(node: Located, linkage: Linkage, units: Units, reference=None) -> Mo
     grid = _grid(entries["time"], units)
     pose = None
     inputs = {}
-    both = "end_effector" in entries and "inputs" in entries
-    if both and (linkage.is_closed or len(linkage.pairs) <= 6):
-        raise node.error("give either 'end_effector' (inverse analysis) or 'inputs' (driven "
-                         "pairs), not both (both only for a serial arm of more than 6 pairs)")
     if "end_effector" in entries:
         if linkage.is_closed:
             raise entries["end_effector"].error("a closed linkage is driven through 'inputs', "
@@ -419,22 +415,20 @@ def _motion(node: Located, linkage: Linkage, units: Units, reference=None) -> Mo
             index = linkage.pair_index(name)
             kind = "angle" if linkage.pairs[index].is_angular else "length"
             inputs[index] = expression(cell, kind, units)
-        if both and len(inputs) != len(linkage.pairs) - 6:
-            raise entries["inputs"].error(f"with the end-effector pose prescribed (6 conditions) "
-                                          f"a serial arm of {len(linkage.pairs)} pairs needs "
-                                          f"{len(linkage.pairs) - 6} under 'inputs'; got "
-                                          f"{len(inputs)}")
-        if not linkage.is_closed and not both and len(inputs) != len(linkage.pairs):
+        # with an end-effector task, driven pairs complete a redundant arm's task (the count
+        # is checked against the rank of the pose equations: kinacc.solve.mobility)
+        if pose is None and not linkage.is_closed and len(inputs) != len(linkage.pairs):
             missing = [p.name for i, p in enumerate(linkage.pairs) if i not in inputs]
             raise entries["inputs"].error(f"forward analysis of a serial chain drives every pair; "
                                           f"missing: {', '.join(missing)}")
-    if not ("end_effector" in entries or "inputs" in entries):
+    if "end_effector" not in entries and "inputs" not in entries:
         raise node.error("missing key 'end_effector' or 'inputs': what moves?")
     if "branch" in entries:
         branch = _branch(entries["branch"], linkage, units)
     else:
         branch = Branch(near=dict(reference)) if reference is not None else Branch()
-    lines = {"motion.inputs": entries["inputs"].line} if "inputs" in entries else {}
+    lines = {f"motion.{key}": entries[key].line for key in ("inputs", "end_effector")
+             if key in entries}
     return Motion(grid=grid, pose=pose, inputs=inputs, branch=branch, lines=lines)
 
 
