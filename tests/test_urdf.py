@@ -188,9 +188,9 @@ def _refused(tmp_path, urdf, motion=MOTION, extra=()):
     (('<axis xyz="0 0 1"/>\n    <limit lower="-1.5"', '<axis xyz="0 0 0"/>\n    <limit lower="-1.5"'), 18, "joint 'shoulder': the axis has zero length"),
     (('lower="-2.5" upper="2.5"', 'lower="2.5" upper="-2.5"'), 26, "<limit> lower 2.5 is above upper -2.5"),
     (('<link name="tool"/>', '<link name="tool">'), 33, "XML syntax error, column 3: mismatched tag"),
-    (('</robot>', '<link name="x"/><link name="y"/>\n<joint name="xy" type="fixed"><parent link="x"/>'
-      '<child link="y"/></joint>\n<joint name="yx" type="fixed"><parent link="y"/><child link="x"/>'
-      '</joint>\n</robot>'),
+    (('</robot>', ('<link name="x"/><link name="y"/>\n<joint name="xy" type="fixed"><parent link="x"/>'
+                   '<child link="y"/></joint>\n<joint name="yx" type="fixed"><parent link="y"/>'
+                   '<child link="x"/></joint>\n</robot>')),
      35, "joint 'yx': the joints form a cycle (through links x, y); a URDF is a tree"),
     (('<parent link="forearm"/>\n    <child link="tool"/>', '<parent link="tool"/>\n    <child link="forearm"/>'),
      28, "joint 'flange': link 'forearm' is already the child of joint 'elbow' (a URDF is a tree)"),
