@@ -30,15 +30,8 @@ from .model.linkage import Linkage
 from .model.motion import Branch, Motion, TimeGrid
 from .solve.equations import Problem, RateSystem
 from .solve.kinematics import screws_at
-from .solve.position import (
-    advance,
-    check_reference_closure,
-    closure_residual,
-    follow,
-    prescribe,
-    rates_at,
-    solve_start,
-)
+from .solve.batch import continue_to, follow
+from .solve.position import check_reference_closure, closure_residual, prescribe, solve_start
 from .solve.tolerances import DEFAULT, Tolerances
 
 #: Samples per batch of the motion evaluation, the wrist closed form and the rates stage, and per
@@ -398,16 +391,18 @@ def positions(problem: Problem, motion: Motion, at=None, intervals: int | None =
                            chunk or CHUNK)
     if tracked is not None:
         return tracked
-    Q = _follow_in_chunks(problem, motion, times, branch, tol, chunk or CHUNK, progress)
+    # the batched continuation's last bits depend on where its pieces start (its predictors
+    # do), so its pieces are always CHUNK long: a smaller ``chunk`` changes only the rates'
+    Q = _follow_in_chunks(problem, motion, times, branch, tol, CHUNK, progress)
     if at is None:
         return times, Q, ()
     return at, _continue_to(problem, motion, times, Q, at, tol), ()
 
 
 def _follow_in_chunks(problem, motion, times, branch, tol, chunk, progress=None):
-    """:func:`~kinacc.solve.position.follow` along ``times``, the motion evaluated ``chunk`` instants
-    at a time; each piece starts from the last solution of the one before (the same
-    computation as one piece: ``follow`` restarts from that solution and its rates)."""
+    """:func:`kinacc.solve.batch.follow` along ``times``, the motion evaluated ``chunk`` instants
+    at a time; each piece starts from the last solution of the one before (and its rates,
+    recomputed: the per-sample path's computation is the same as in one piece)."""
     Q = np.empty((len(times), len(problem.linkage.pairs)))
     q = None
     total = max(len(times) - 1, 1)
@@ -457,18 +452,9 @@ def concatenate(results) -> Result:
 
 
 def _continue_to(problem, motion, grid_t, Q, at, tol):
-    """Solutions at instants ``at``, each continued from the grid sample at or before it."""
-    out = np.empty((len(at), Q.shape[1]))
-    for j, t in enumerate(at):
-        k = max(int(np.searchsorted(grid_t, t, side="right")) - 1, 0)
-        if abs(grid_t[k] - t) <= 1e-14 * max(1.0, abs(t)):
-            out[j] = Q[k]
-            continue
-        here = prescribe(problem, motion, [grid_t[k]])
-        qd = rates_at(problem, Q[k], here)
-        out[j], _ = advance(problem, motion, Q[k], qd, float(grid_t[k]),
-                            prescribe(problem, motion, [t]), tol)
-    return out
+    """Solutions at instants ``at``, each continued from the grid sample at or before it
+    (:func:`kinacc.solve.batch.continue_to`: all at once, as the per-sample step would)."""
+    return continue_to(problem, motion, grid_t, Q, at, tol)
 
 
 def rates(problem: Problem, motion: Motion, t, Q, tol: Tolerances = DEFAULT) -> Result:

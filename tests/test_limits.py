@@ -171,9 +171,10 @@ def test_intervals_in_the_file_are_capped(tmp_path):
 # --- chunks ---------------------------------------------------------------------------------
 @pytest.mark.parametrize("which", ["fanuc", "four_bar"])
 def test_chunks_are_the_same_analysis(request, which):
-    """Pieces of 7 samples (positions followed and motion evaluated 7 at a time, rates per
-    piece) give the same numbers as one piece: the same arithmetic on the same inputs, so
-    equality is asked to the last bit."""
+    """Pieces of 7 samples (rates per piece; the FANUC's positions tracked 7 at a time — the
+    batched Newton continuation of the loops works in pieces of CHUNK whatever the chunk, as
+    its predictors' last bits depend on where a piece starts) give the same numbers as one
+    piece: the same arithmetic on the same inputs, so equality is asked to the last bit."""
     linkage, motion = request.getfixturevalue(which)
     whole = analyse(linkage, motion, intervals=30, tol=analysis.DEFAULT)
     pieces = list(analyse_chunks(linkage, motion, intervals=30, chunk=7))

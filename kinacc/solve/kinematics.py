@@ -200,17 +200,16 @@ def _times_z(pose, kind, q, pitch):
     return R, p
 
 
-def screws_at(linkage: Linkage, q):
-    """The pair screws at configurations ``q`` — :func:`pair_screws` of :func:`configuration`'s
-    frames — from one walk of the spanning tree with poses as structures of arrays: half the
-    time for stacks of thousands of samples, more numpy calls for one.
+def tree_frames(linkage: Linkage, q):
+    """Link poses and pair axis frames as structures of arrays, from one walk of the spanning
+    tree (what :func:`screws_at` and the batched Newton iteration of
+    :mod:`kinacc.solve.batch` read).
 
     A tree step parent → child passes through the pair's axis frame
     ``F = ground2parent · before · Z(q)`` to ``ground2child = F · after``; a reversed step finds
     ``F = ground2child · after⁻¹`` and goes on to ``ground2parent = F · Z(−q) · before⁻¹``
     (``Z(q)⁻¹ = Z(−q)``: rotation and translation about one axis commute); a chord's frame is
-    formed from its parent's pose. The screw is ``(s ; p × s)``, ``(0 ; s)`` or
-    ``(s ; h s + p × s)`` with ``s`` the frame's z axis and ``p`` its origin (``theory.md``).
+    formed from its parent's pose.
 
     Parameters
     ----------
@@ -218,10 +217,14 @@ def screws_at(linkage: Linkage, q):
 
     Returns
     -------
-    screws : ndarray, shape (N, n, 6)
+    poses : dict of str → (R, p)
+        ``ground2link`` of every link, ``R[i][j]`` and ``p[i]`` arrays over the samples (or
+        floats where constant).
+    frames : list of (R, p)
+        The axis frame of every pair, in file order.
     """
     q = np.asarray(q, dtype=float)
-    N, n = q.shape
+    n = q.shape[1]
     poses = {linkage.fixed: _IDENTITY}
     frames = [None] * n
     for step in linkage.tree_steps:
@@ -241,7 +244,13 @@ def screws_at(linkage: Linkage, q):
             pair = linkage.pairs[j]
             frames[j] = _times_z(_times_constant(poses[pair.parent], pair.before), pair.kind,
                                  q[:, j], pair.pitch)
-    screws = np.empty((N, n, 6))
+    return poses, frames
+
+
+def screws_of_frames(linkage: Linkage, frames, N: int):
+    """The pair screws ``(s ; p × s)``, ``(0 ; s)`` or ``(s ; h s + p × s)`` (``theory.md``) of
+    :func:`tree_frames`' axis frames (``s`` the z axis, ``p`` the origin), shape (N, n, 6)."""
+    screws = np.empty((N, len(frames), 6))
     for j, (pair, (R, p)) in enumerate(zip(linkage.pairs, frames)):
         s = [R[0][2], R[1][2], R[2][2]]
         if pair.kind == "P":
@@ -254,3 +263,21 @@ def screws_at(linkage: Linkage, q):
             screws[:, j, i] = s[i]
             screws[:, j, 3 + i] = m[i] + pair.pitch * s[i] if pair.kind == "H" and pair.pitch else m[i]
     return screws
+
+
+def screws_at(linkage: Linkage, q):
+    """The pair screws at configurations ``q`` — :func:`pair_screws` of :func:`configuration`'s
+    frames — from one walk of the spanning tree with poses as structures of arrays
+    (:func:`tree_frames`, :func:`screws_of_frames`): half the time for stacks of thousands of
+    samples, more numpy calls for one.
+
+    Parameters
+    ----------
+    q : ndarray, shape (N, n)
+
+    Returns
+    -------
+    screws : ndarray, shape (N, n, 6)
+    """
+    q = np.asarray(q, dtype=float)
+    return screws_of_frames(linkage, tree_frames(linkage, q)[1], q.shape[0])

@@ -1,0 +1,471 @@
+"""Batched Newton continuation: the branch followed at every sample at once, for linkages
+without a closed form (closed loops, serial arms that are not wrist-partitioned).
+
+It computes the path of the per-sample continuation (:func:`kinacc.solve.position.follow`):
+at sample k, Newton on ``J_u dq_u = log(T* · T(q)⁻¹)`` (``theory.md``; the module docstring of
+:mod:`kinacc.solve.position`) started from the previous sample advanced by its velocity,
+``p_k = q_{k−1} + q̇_{k−1} (t_k − t_{k−1})``, and accepted when it converges (weighted residual
+below ``Tolerances.position``), stays within ``Tolerances.max_step`` of ``p_k`` and is regular
+(cond₂ of the weighted ``J_u`` at most ``Tolerances.condition``). Here the samples do not wait
+for each other:
+
+1. **coarse pass** — every :data:`STRIDE`-th sample, in windows that grow while they succeed:
+   each window is predicted by the cubic Hermite curve through the last two solved samples
+   (extrapolated), solved by Newton over all its samples as stacked arrays, and accepted up to
+   its first sample that fails the per-sample acceptance above (on the coarse steps);
+2. **fill** — every sample between two coarse ones predicted by the cubic Hermite interpolant
+   of their positions and rates (error ~ h⁴ q⁗ / 384 for a coarse step h: Newton then needs one
+   or two iterations), and Newton over all samples at once;
+3. **acceptance at every sample** — the per-sample criteria on the fine steps: residual, jump
+   from ``p_k`` (``p_k`` from the batched ``q_{k−1}`` and its rates), and condition (a cheap
+   bound, exact cond₂ only near the limit, :class:`LeastSquares`); a jump above :data:`GUARD`
+   is not trusted either (a poor linear predictor may lead the per-sample Newton elsewhere);
+4. **fallback** — from the first sample not accepted, the per-sample
+   :func:`~kinacc.solve.position.advance` (with its sub-stepping) takes over, sample by
+   sample, until its solution meets the batched one again (then the batched acceptance goes
+   on) or :data:`RESUME` samples later the batched continuation restarts from there.
+
+So every failure the per-sample path reports — a singular configuration, an input beyond the
+linkage's range of motion, Newton not converging, the solution jumping between branches — is
+raised by the per-sample code itself, with its message, at its instant; the batched stages only
+decide where it must run.
+
+The Newton error uses the tree's link poses only: a loop closed by chord pair c (parent P,
+child C) has ``T_start · W = T_C' · T_C⁻¹ · T_start`` with ``T_C' = T_P · parent2child_c(q_c)``
+(the walk's other steps are tree steps), so ``log(T* · T(q)⁻¹) = log(T_C · T_C'⁻¹)`` — the same
+function as :func:`kinacc.solve.position.closure_error`, with the poses as structures of arrays
+(:func:`kinacc.solve.kinematics.tree_frames`).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .equations import Problem, _svd_condition
+from .kinematics import _times_constant, screws_of_frames, tree_frames
+from .position import Prescribed, advance, rates_at
+from .tolerances import DEFAULT, Tolerances
+
+#: Coarse pass: every STRIDE-th sample (when there are more than 4·STRIDE).
+STRIDE = 8
+#: Coarse windows: the first one's samples, and the largest.
+FIRST_WINDOW = 4
+MAX_WINDOW = 1024
+#: Newton iterations per batched solve (the coarse windows start farther away).
+COARSE_ITERATIONS = 12
+FILL_ITERATIONS = 8
+#: A batched sample farther than this (weighted) from the per-sample predictor ``p_k`` is
+#: handed to the per-sample path: there its Newton might converge elsewhere.
+GUARD = 0.03
+#: Per-sample and batched solutions this close (weighted) are the same root (both converged to
+#: a residual below 1e-12).
+ALIGN = 1e-8
+#: Per-sample steps without meeting the batched path before it restarts.
+RESUME = 2 * STRIDE
+#: Above this bound of cond₂ (:class:`LeastSquares`), the exact cond₂ is computed (SVD).
+EXACT_BOUND = 1e6
+
+
+def batchable(problem: Problem) -> bool:
+    """Whether the batched path applies: some unknown pair, and no more unknowns than
+    equations (the mobility check has made ``J_u`` of full column rank)."""
+    return 0 < len(problem.unknown) <= problem.n_rows
+
+
+def take(prescribed: Prescribed, index) -> Prescribed:
+    """The rows ``index`` (a slice or an index array) of ``prescribed``."""
+    return Prescribed(prescribed.t[index], None if prescribed.pose is None else prescribed.pose[index],
+                      prescribed.V[index], prescribed.A[index], prescribed.q[index],
+                      prescribed.qd[index], prescribed.qdd[index])
+
+
+# --- the error and the Jacobian of every sample ---------------------------------------------------
+def _log(R, p):
+    """``log`` of the transforms ``(R, p)`` (structures of arrays), as in
+    :func:`kinacc.geometry.transform.log_transform`: ``ω = θ s`` from the axial vector
+    ``2 sin θ s`` and ``θ = atan2(sin θ, cos θ)``; ``v = G⁻¹ p``,
+    ``G⁻¹ = I − [ω]/2 + (1/θ² − (1 + cos θ)/(2 θ sin θ)) [ω]²`` (series below θ = 1e-4).
+    Within 1e-6 of θ = π the axial vector has lost its digits: NaN there (the sample is far
+    from closing; the per-sample path decides it). Returns a list of six arrays."""
+    a = [R[2][1] - R[1][2], R[0][2] - R[2][0], R[1][0] - R[0][1]]
+    sin_t = 0.5 * np.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2])
+    cos_t = 0.5 * (R[0][0] + R[1][1] + R[2][2] - 1.0)
+    theta = np.arctan2(sin_t, cos_t)
+    small = theta < 1e-4
+    t2 = theta * theta
+    with np.errstate(divide="ignore", invalid="ignore"):
+        factor = np.where(small, 0.5 + t2 / 12.0, theta / (2.0 * sin_t))
+        half = 0.5 * theta
+        coef = np.where(small, 1.0 / 12.0 + t2 / 720.0, (1.0 - half / np.tan(half)) / t2)
+    factor = np.where(theta > math.pi - 1e-6, np.nan, factor)
+    w = [factor * x for x in a]
+    wp = [w[1] * p[2] - w[2] * p[1], w[2] * p[0] - w[0] * p[2], w[0] * p[1] - w[1] * p[0]]
+    wwp = [w[1] * wp[2] - w[2] * wp[1], w[2] * wp[0] - w[0] * wp[2], w[0] * wp[1] - w[1] * wp[0]]
+    return w + [p[i] - 0.5 * wp[i] + coef * wwp[i] for i in range(3)]
+
+
+def _mismatch(target, reached):
+    """``target · reached⁻¹`` of two poses (R, p) as structures of arrays."""
+    Rt, pt = target
+    Rr, pr = reached
+    R = [[Rt[i][0] * Rr[j][0] + Rt[i][1] * Rr[j][1] + Rt[i][2] * Rr[j][2] for j in range(3)]
+         for i in range(3)]
+    p = [pt[i] - (R[i][0] * pr[0] + R[i][1] * pr[1] + R[i][2] * pr[2]) for i in range(3)]
+    return R, p
+
+
+def closure(problem: Problem, q, pose=None):
+    """The weighted closure error and the pair screws at configurations ``q`` (module
+    docstring: the loops' errors from the chords).
+
+    Parameters
+    ----------
+    q : ndarray, shape (N, n)
+    pose : ndarray, shape (N, 4, 4), optional
+        The prescribed end-effector pose (inverse analysis).
+
+    Returns
+    -------
+    error : ndarray, shape (N, 6m)
+        ``log(T* · T(q)⁻¹)`` of every constraint, rows weighted (:meth:`Problem.row_weights`).
+    screws : ndarray, shape (N, n, 6)
+    """
+    linkage = problem.linkage
+    N = q.shape[0]
+    poses, frames = tree_frames(linkage, q)
+    error = np.empty((N, problem.n_rows))
+    chords = iter(linkage.chords)
+    for row, c in enumerate(problem.constraints):
+        if c.kind == "end_effector":
+            reached = _times_constant(poses[linkage.end_effector], linkage.tool)
+            target = ([[pose[:, i, j] for j in range(3)] for i in range(3)],
+                      [pose[:, i, 3] for i in range(3)])
+        else:
+            chord = next(chords)
+            pair, frame = linkage.pairs[chord], frames[chord]
+            reached = frame if pair.after_is_identity else _times_constant(frame, pair.after)
+            target = poses[pair.child]
+        for i, x in enumerate(_log(*_mismatch(target, reached))):
+            error[:, 6 * row + i] = x
+    return error * problem.row_weights(), screws_of_frames(linkage, frames, N)
+
+
+class LeastSquares:
+    """``A x = b`` for a stack of weighted ``J_u`` (N, r, u) of full column rank, batched.
+
+    Square (a 6-pair arm): ``x = A⁻¹ b``, with ``cond₂ ≤ κ = ‖A‖_F ‖A⁻¹‖_F ≤ u cond₂``.
+    Otherwise the normal equations ``M = AᵀA``, ``x = M⁻¹ Aᵀ b`` (the least-squares solution
+    of a full-rank A), with ``cond₂(A)² = cond₂(M) ≤ ‖M‖_F ‖M⁻¹‖_F ≤ u cond₂(M)``, so
+    ``κ = (‖M‖_F ‖M⁻¹‖_F)^½``. ``bound`` is κ; where it exceeds :data:`EXACT_BOUND` (cond₂ ≥
+    1e6 / u, or M too ill-conditioned for its inverse to be trusted), :meth:`condition` gives
+    the exact cond₂ by SVD, and samples whose inverse fails are NaN.
+    """
+
+    def __init__(self, A):
+        self.A = A
+        N, r, u = A.shape
+        self.square = r == u
+        M = A if self.square else np.swapaxes(A, -1, -2) @ A
+        finite = np.isfinite(M).all(axis=(1, 2))
+        if not finite.all():
+            M = np.where(finite[:, None, None], M, np.eye(u))
+        try:
+            with np.errstate(all="ignore"):
+                inverse = np.linalg.inv(M)
+        except np.linalg.LinAlgError:       # an exactly singular matrix in the stack
+            inverse = np.stack([_safe_inverse(m) for m in M]) if N else M
+        inverse[~finite] = np.nan
+        self.inverse = inverse
+        with np.errstate(all="ignore"):
+            kappa = np.sqrt(np.einsum("nij,nij->n", M, M) * np.einsum("nij,nij->n", inverse, inverse))
+        self.bound = kappa if self.square else np.sqrt(kappa)
+
+    def solve(self, b):
+        """``x`` for right-hand sides ``b`` (N, r)."""
+        if not self.square:
+            b = np.einsum("nji,nj->ni", self.A, b)
+        return np.einsum("nij,nj->ni", self.inverse, b)
+
+    def regular(self, limit):
+        """Samples whose cond₂ is at most ``limit``, shape (N,) bool: by the bound, and
+        exactly (SVD) where the bound exceeds ``min(limit, EXACT_BOUND)``."""
+        ok = self.bound <= min(limit, EXACT_BOUND)
+        check = np.flatnonzero(~ok & np.isfinite(self.A).all(axis=(1, 2)))
+        if check.size:
+            ok[check] = _svd_condition(self.A[check]) <= limit
+        return ok
+
+
+def _safe_inverse(m):
+    try:
+        return np.linalg.inv(m)
+    except np.linalg.LinAlgError:
+        return np.full_like(m, np.nan)
+
+
+def _system(problem: Problem, screws):
+    J = problem.jacobian(screws)
+    return J, LeastSquares(problem.weighted_unknown(J))
+
+
+def newton(problem: Problem, Q, prescribed: Prescribed, tol: Tolerances = DEFAULT,
+           iterations: int = FILL_ITERATIONS):
+    """Newton (:mod:`kinacc.solve.position`) at every sample at once, from ``Q`` (N, n); a
+    sample stops iterating once its weighted residual is below ``tol.position``.
+
+    Returns
+    -------
+    Q : ndarray, shape (N, n)
+    converged : ndarray, shape (N,) bool
+    screws : ndarray, shape (N, n, 6)
+        At the returned configurations.
+    """
+    u = np.array(problem.unknown)
+    known = list(problem.known)
+    cw = problem.column_weights()[u]
+    Q = np.array(Q, dtype=float)
+    if known:
+        Q[:, known] = prescribed.q
+    N = len(Q)
+    residual = np.full(N, np.inf)
+    screws = np.empty((N, Q.shape[1], 6))
+    active = np.arange(N)
+    for iteration in range(iterations + 1):
+        pose = None if prescribed.pose is None else prescribed.pose[active]
+        with np.errstate(all="ignore"):
+            error, here = closure(problem, Q[active], pose)
+            res = np.sqrt(np.einsum("ni,ni->n", error, error))
+        residual[active] = res
+        stop = (res < tol.position) | ~np.isfinite(res) | (iteration == iterations)
+        screws[active[stop]] = here[stop]
+        go = ~stop
+        if not go.any():
+            break
+        active = active[go]
+        _, system = _system(problem, here[go])
+        with np.errstate(all="ignore"):
+            step = system.solve(error[go]) * cw
+        if len(u) == Q.shape[1]:
+            Q[active] += step
+        else:
+            Q[active[:, None], u] += step
+    return Q, residual < tol.position, screws
+
+
+def velocities(problem: Problem, screws, prescribed: Prescribed, tol: Tolerances = DEFAULT):
+    """Pair rates at solved configurations (``J_u q̇_u = V − J_in q̇_in``, ``theory.md``) and
+    which samples are regular (cond₂ ≤ ``tol.condition``).
+
+    Returns
+    -------
+    qd : ndarray, shape (N, n)
+    regular : ndarray, shape (N,) bool
+    """
+    known, unknown = list(problem.known), list(problem.unknown)
+    J, system = _system(problem, screws)
+    rhs = prescribed.V
+    if known:
+        rhs = rhs - np.einsum("nij,nj->ni", J[:, :, known], prescribed.qd)
+    qd = np.zeros((len(screws), len(problem.linkage.pairs)))
+    with np.errstate(all="ignore"):
+        qd[:, unknown] = system.solve(rhs * problem.row_weights()) * problem.column_weights()[unknown]
+    if known:
+        qd[:, known] = prescribed.qd
+    return qd, system.regular(tol.condition)
+
+
+def hermite(t0, q0, v0, t1, q1, v1, t):
+    """Cubic Hermite curve through ``(t0, q0, v0)`` and ``(t1, q1, v1)`` at instants ``t``
+    (rows: one interval each; also beyond it, extrapolating): with ``h = t1 − t0`` and
+    ``s = (t − t0)/h``, ``q = h00 q0 + h10 h v0 + h01 q1 + h11 h v1``, ``h00 = 2s³ − 3s² + 1``,
+    ``h10 = s³ − 2s² + s``, ``h01 = −2s³ + 3s²``, ``h11 = s³ − s²``."""
+    h = (t1 - t0)[:, None]
+    s = (t - t0)[:, None] / h
+    s2, s3 = s * s, s * s * s
+    return ((2 * s3 - 3 * s2 + 1) * q0 + (s3 - 2 * s2 + s) * h * v0
+            + (3 * s2 - 2 * s3) * q1 + (s3 - s2) * h * v1)
+
+
+def _jumps(problem, t, Q, qd, t_prev, q_prev, qd_prev):
+    """``max |q_k − p_k|`` weighted (:func:`kinacc.solve.position.advance`'s jump) of the
+    rows of ``Q`` at ``t``, each from the row before (the first from ``q_prev``)."""
+    before_q = np.concatenate([q_prev[None], Q[:-1]])
+    before_qd = np.concatenate([qd_prev[None], qd[:-1]])
+    dt = np.diff(np.concatenate([[t_prev], t]))
+    jump = np.abs(Q - (before_q + before_qd * dt[:, None])) / problem.column_weights()
+    jump = jump.max(axis=1)
+    return np.where(np.isfinite(jump), jump, np.inf)
+
+
+def _leading(flags) -> int:
+    """How many of ``flags`` are True before the first False."""
+    bad = np.flatnonzero(~flags)
+    return int(bad[0]) if bad.size else len(flags)
+
+
+def _coarse(problem, pc: Prescribed, q0, qd0, tol):
+    """Coarse pass (module docstring, 1) over the instants of ``pc``, from ``q0`` (rates
+    ``qd0``) at the first; returns positions and rates there and how many are solved."""
+    M = len(pc.t)
+    Q = np.empty((M, len(q0)))
+    QD = np.empty_like(Q)
+    Q[0], QD[0] = q0, qd0
+    i, w = 0, FIRST_WINDOW
+    while i < M - 1:
+        idx = np.arange(i + 1, min(i + 1 + w, M))
+        if i == 0:
+            predicted = q0 + qd0 * (pc.t[idx] - pc.t[0])[:, None]
+        else:
+            n = len(idx)
+            predicted = hermite(np.full(n, pc.t[i - 1]), Q[i - 1], QD[i - 1],
+                                np.full(n, pc.t[i]), Q[i], QD[i], pc.t[idx])
+        window = take(pc, idx)
+        Qw, converged, screws = newton(problem, predicted, window, tol, COARSE_ITERATIONS)
+        qd, regular = velocities(problem, screws, window, tol)
+        jump = _jumps(problem, pc.t[idx], Qw, qd, pc.t[i], Q[i], QD[i])
+        good = _leading(converged & regular & (jump <= tol.max_step))
+        if good == 0:
+            if w == 1:
+                break
+            w = max(1, w // 4)
+            continue
+        Q[i + 1:i + 1 + good], QD[i + 1:i + 1 + good] = Qw[:good], qd[:good]
+        i += good
+        w = min(2 * w, MAX_WINDOW) if good == len(idx) else good
+    return Q, QD, i + 1
+
+
+def segment(problem: Problem, prescribed: Prescribed, q0, tol: Tolerances = DEFAULT):
+    """The batched continuation from ``q0`` at ``prescribed.t[0]`` (module docstring, 1–3).
+
+    Returns
+    -------
+    Q : ndarray, shape (N, n)
+    accepted : ndarray, shape (N,) bool
+        Sample k passes the per-sample acceptance from sample k − 1 (row 0: the start).
+    """
+    N = len(prescribed.t)
+    n = len(q0)
+    Q = np.full((N, n), np.nan)
+    Q[0] = q0
+    accepted = np.zeros(N, dtype=bool)
+    accepted[0] = True
+    if N == 1:
+        return Q, accepted
+    _, _, screws0 = newton(problem, q0[None], take(prescribed, slice(0, 1)), tol, 0)
+    qd0 = velocities(problem, screws0, take(prescribed, slice(0, 1)), tol)[0][0]
+    stride = STRIDE if N > 4 * STRIDE else 1
+    coarse = np.arange(0, N, stride)
+    if coarse[-1] != N - 1:
+        coarse = np.append(coarse, N - 1)
+    Qc, QDc, solved = _coarse(problem, take(prescribed, coarse), q0, qd0, tol)
+    if solved < 2:
+        return Q, accepted
+    last = int(coarse[solved - 1])
+    t = prescribed.t
+    fine = np.arange(1, last + 1)
+    if stride == 1:
+        Qf = Qc[1:solved]
+        qd = QDc[1:solved]
+        converged = regular = np.ones(len(fine), dtype=bool)
+    else:
+        interval = np.searchsorted(coarse[:solved], fine, side="left") - 1
+        interval = np.clip(interval, 0, solved - 2)
+        a, b = interval, interval + 1
+        predicted = hermite(t[coarse[a]], Qc[a], QDc[a], t[coarse[b]], Qc[b], QDc[b], t[fine])
+        on_coarse = np.flatnonzero(fine == coarse[b])
+        predicted[on_coarse] = Qc[b[on_coarse]]
+        rows = take(prescribed, fine)
+        Qf, converged, screws = newton(problem, predicted, rows, tol, FILL_ITERATIONS)
+        qd, regular = velocities(problem, screws, rows, tol)
+    jump = _jumps(problem, t[fine], Qf, qd, t[0], q0, qd0)
+    Q[fine] = Qf
+    accepted[fine] = converged & regular & (jump <= min(tol.max_step, GUARD))
+    return Q, accepted
+
+
+def follow(problem: Problem, motion, prescribed: Prescribed, q_start, tol: Tolerances = DEFAULT,
+           progress=None):
+    """:func:`kinacc.solve.position.follow`'s path, batched (module docstring); the same
+    arguments, result and errors (raised by the per-sample code where it takes over)."""
+    from .position import follow as per_sample
+
+    if not batchable(problem):
+        return per_sample(problem, motion, prescribed, q_start, tol, progress)
+    N = len(prescribed.t)
+    weights = problem.column_weights()
+    Q = np.empty((N, len(problem.linkage.pairs)))
+    Q[0] = q_start
+    j = 0                  # Q[:j + 1] is final
+    base, batched, accepted, aligned, misses = 0, None, None, False, 0
+    qd = None              # the per-sample path's rates at Q[j], when it is the one stepping
+    while j < N - 1:
+        if batched is None:
+            base = j
+            batched, accepted = segment(problem, take(prescribed, slice(j, N)), Q[j], tol)
+            aligned, misses = True, 0
+        i = j + 1 - base
+        if aligned and accepted[i]:
+            stop = i + _leading(accepted[i:])
+            Q[j + 1:base + stop] = batched[i:stop]
+            j = base + stop - 1
+            qd = None
+        else:
+            if qd is None:
+                qd = rates_at(problem, Q[j], take(prescribed, slice(j, j + 1)))
+            Q[j + 1], qd = advance(problem, motion, Q[j], qd, float(prescribed.t[j]),
+                                   take(prescribed, slice(j + 1, j + 2)), tol)
+            j += 1
+            gap = np.max(np.abs(Q[j] - batched[j - base]) / weights)
+            aligned = bool(gap <= ALIGN)
+            misses = 0 if aligned else misses + 1
+            if misses >= RESUME:
+                batched = None
+        if progress is not None:
+            progress(j, N - 1)
+    return Q
+
+
+def continue_to(problem: Problem, motion, grid_t, Q, at, tol: Tolerances = DEFAULT):
+    """Solutions at instants ``at`` (sorted), each continued from the grid sample at or
+    before it as :func:`kinacc.solve.position.advance` does — predictor
+    ``q_k + q̇_k (t − t_k)``, Newton, the same acceptance — for all instants at once; the
+    per-sample ``advance`` where one is not accepted (it sub-steps, or raises)."""
+    from .position import prescribe
+
+    at = np.asarray(at, dtype=float)
+    k = np.maximum(np.searchsorted(grid_t, at, side="right") - 1, 0)
+    on_grid = np.abs(grid_t[k] - at) <= 1e-14 * np.maximum(1.0, np.abs(at))
+    out = Q[k].copy()
+    off = np.flatnonzero(~on_grid)
+    if not off.size:
+        return out
+    if not batchable(problem):
+        here = prescribe(problem, motion, grid_t[k[off]])
+        for row, j in enumerate(off):
+            start = take(here, slice(row, row + 1))
+            qd = rates_at(problem, Q[k[j]], start)
+            out[j], _ = advance(problem, motion, Q[k[j]], qd, float(grid_t[k[j]]),
+                                prescribe(problem, motion, [at[j]]), tol)
+        return out
+    grid_rows = np.unique(k[off])
+    here = prescribe(problem, motion, grid_t[grid_rows])
+    _, _, screws = newton(problem, Q[grid_rows], here, tol, 0)
+    qd_grid = np.empty((len(Q), Q.shape[1]))
+    qd_grid[grid_rows] = velocities(problem, screws, here, tol)[0]
+    targets = prescribe(problem, motion, at[off])
+    start_q, start_qd = Q[k[off]], qd_grid[k[off]]
+    predicted = start_q + start_qd * (at[off] - grid_t[k[off]])[:, None]
+    Qa, converged, screws = newton(problem, predicted, targets, tol, tol.max_iterations)
+    _, regular = velocities(problem, screws, targets, tol)
+    jump = np.max(np.abs(Qa - predicted) / problem.column_weights(), axis=1)
+    good = converged & regular & (jump <= min(tol.max_step, GUARD))
+    out[off[good]] = Qa[good]
+    for row in np.flatnonzero(~good):
+        j = off[row]
+        qd = rates_at(problem, Q[k[j]], prescribe(problem, motion, [grid_t[k[j]]]))
+        out[j], _ = advance(problem, motion, Q[k[j]], qd, float(grid_t[k[j]]),
+                            take(targets, slice(row, row + 1)), tol)
+    return out
