@@ -173,7 +173,8 @@ class LinearSolution:
 
 class RateSystem:
     """The weighted matrix ``J_u`` of every sample, factored once: inverted where it is square
-    (a 6-pair arm), by SVD otherwise (loops of rank < 6, chains of fewer pairs).
+    (a 6-pair arm), by the normal equations otherwise (loops of rank < 6, chains of fewer pairs; SVD
+    near singular configurations).
 
     The velocity and the acceleration equations share ``J_u`` (``theory.md``: ``J ω = V`` and
     ``J α = A_R − L``), so one factorisation serves both right-hand sides. ``singular`` lists
@@ -208,13 +209,43 @@ class RateSystem:
             self._factor_svd(tol)
 
     def _factor_svd(self, tol):
-        """Least squares by SVD (rank-deficient loops, chains with fewer than six pairs)."""
-        self.U, S, self.Vt = np.linalg.svd(self.A, full_matrices=False)
-        self._condition = _ratio(S)
-        keep = S > S[:, :1] / tol.condition
-        self.Sinv = np.where(keep, 1.0 / np.where(keep, S, 1.0), 0.0)
-        self.norm_A = S[:, 0]
-        self.singular = np.flatnonzero(~(self._condition <= tol.condition))
+        """Least squares (loops of rank < 6, chains with fewer than six pairs): by the normal
+        equations where they are well conditioned, by SVD where not.
+
+        ``J_u`` has full column rank wherever the analysis is regular, and its least-squares
+        solution is then ``x = M⁻¹ Aᵀ b`` with ``M = AᵀA``; ``cond₂(A)² = cond₂(M) ≤
+        ‖M‖_F ‖M⁻¹‖_F``, so a sample whose bound ``(‖M‖_F ‖M⁻¹‖_F)^½`` is at most
+        :data:`EXACT_CONDITION` has cond₂(A) ≤ 1e4 for certain, and its solution from M (one
+        step of iterative refinement in :meth:`solve`: the error ~ε cond₂² of the normal
+        equations becomes ~ε cond₂) is the SVD's to rounding. The others (near-singular or
+        singular ones) get the SVD's pseudo-inverse, singular values below ``σ_max /
+        tol.condition`` dropped, and their exact cond₂. ``‖A‖_F`` (≥ σ_max) scales the
+        residual.
+        """
+        A = self.A
+        At = np.swapaxes(A, -1, -2)
+        M = At @ A
+        self.norm_A = np.sqrt(np.einsum("nij,nij->n", A, A))
+        try:
+            with np.errstate(all="ignore"):
+                inverse = np.linalg.inv(M)
+                bound = np.sqrt(np.sqrt(np.einsum("nij,nij->n", M, M)
+                                        * np.einsum("nij,nij->n", inverse, inverse)))
+            suspect = np.flatnonzero(~(bound <= EXACT_CONDITION))
+            self.pseudo = inverse @ At
+        except np.linalg.LinAlgError:
+            suspect = np.arange(self.N)
+            self.pseudo = np.zeros_like(At)
+        self.singular = suspect[:0]
+        if suspect.size:
+            U, S, Vt = np.linalg.svd(A[suspect], full_matrices=False)
+            keep = S > S[:, :1] / tol.condition
+            Sinv = np.where(keep, 1.0 / np.where(keep, S, 1.0), 0.0)
+            self.pseudo[suspect] = np.swapaxes(Vt, -1, -2) @ (Sinv[..., None] * np.swapaxes(U, -1, -2))
+            exact = _ratio(S)
+            self.singular = suspect[~(exact <= tol.condition)]
+            if len(suspect) == self.N:
+                self._condition = exact
 
     def _factor_square(self, tol):
         """Square systems (a 6-pair arm): the inverse, and which samples are singular.
@@ -267,10 +298,11 @@ class RateSystem:
         b = rhs * self.rw
         if self.inverse is not None:
             xw = (self.inverse @ b[..., None])[..., 0]
-        else:
-            y = np.einsum("nji,nj->ni", self.U, b) * self.Sinv
-            xw = np.einsum("nji,nj->ni", self.Vt, y)
-        r = np.einsum("nij,nj->ni", self.A, xw) - b
+            r = np.einsum("nij,nj->ni", self.A, xw) - b
+        else:      # pseudo-inverse, one step of iterative refinement (see _factor_svd)
+            xw = np.einsum("nij,nj->ni", self.pseudo, b)
+            xw -= np.einsum("nij,nj->ni", self.pseudo, np.einsum("nij,nj->ni", self.A, xw) - b)
+            r = np.einsum("nij,nj->ni", self.A, xw) - b
         scale = np.linalg.norm(b, axis=-1) + self.norm_A * np.linalg.norm(xw, axis=-1)
         residual = np.linalg.norm(r, axis=-1) / np.where(scale > 0, scale, 1.0)
         if check:
