@@ -9,10 +9,11 @@ below ``Tolerances.position``), stays within ``Tolerances.max_step`` of ``p_k`` 
 (cond₂ of the weighted ``J_u`` at most ``Tolerances.condition``). Here the samples do not wait
 for each other:
 
-1. **coarse pass** — every :data:`STRIDE`-th sample, in windows that grow while they succeed:
-   each window is predicted by the cubic Hermite curve through the last two solved samples
-   (extrapolated), solved by Newton over all its samples as stacked arrays, and accepted up to
-   its first sample that fails the per-sample acceptance above (on the coarse steps);
+1. **coarse pass** — every :data:`STRIDE`-th sample (closer where the motion is fast), in
+   windows that grow while they succeed: each window is predicted by the cubic Hermite curve
+   through the last two solved samples (extrapolated), solved by Newton over all its samples as
+   stacked arrays, and accepted up to its first sample that does not converge, is singular or
+   lands far from its prediction;
 2. **fill** — every sample between two coarse ones predicted by the cubic Hermite interpolant
    of their positions and rates (error ~ h⁴ q⁗ / 384 for a coarse step h: Newton then needs one
    or two iterations), and Newton over all samples at once;
@@ -48,7 +49,7 @@ from .kinematics import _times_constant, screws_of_frames, tree_frames
 from .position import Prescribed, advance, rates_at
 from .tolerances import DEFAULT, Tolerances
 
-#: Coarse pass: every STRIDE-th sample (when there are more than 4·STRIDE).
+#: Coarse pass: at most every STRIDE-th sample.
 STRIDE = 8
 #: Coarse windows: the first one's samples, and the largest.
 FIRST_WINDOW = 4
@@ -305,36 +306,59 @@ def _leading(flags) -> int:
     return int(bad[0]) if bad.size else len(flags)
 
 
-def _coarse(problem, pc: Prescribed, q0, qd0, tol):
-    """Coarse pass (module docstring, 1) over the instants of ``pc``, from ``q0`` (rates
-    ``qd0``) at the first; returns positions and rates there and how many are solved."""
-    M = len(pc.t)
-    Q = np.empty((M, len(q0)))
-    QD = np.empty_like(Q)
-    Q[0], QD[0] = q0, qd0
-    i, w = 0, FIRST_WINDOW
-    while i < M - 1:
-        idx = np.arange(i + 1, min(i + 1 + w, M))
-        if i == 0:
-            predicted = q0 + qd0 * (pc.t[idx] - pc.t[0])[:, None]
+def _coarse(problem, prescribed: Prescribed, q0, qd0, stride: int, tol):
+    """Coarse pass (module docstring, 1) from ``q0`` (rates ``qd0``) at the first instant of
+    ``prescribed``: windows of samples ``h`` apart (``h`` ≤ ``stride``; halved where even one
+    step fails, doubled back after a window that succeeds), each predicted by the cubic
+    Hermite curve through the last two solved samples (linearly from the start) and accepted
+    up to its first sample that does not converge, is not regular, or lands farther than
+    ``tol.max_step`` from its prediction.
+
+    Returns
+    -------
+    index : ndarray of int
+        The solved samples (increasing, from 0).
+    Q, QD : ndarray, shape (len(index), n)
+        Their positions and rates.
+    """
+    N = len(prescribed.t)
+    t = prescribed.t
+    weights = problem.column_weights()
+    index, Q, QD = [0], [np.asarray(q0, dtype=float)], [np.asarray(qd0, dtype=float)]
+    i, h, w = 0, stride, FIRST_WINDOW
+    while i < N - 1:
+        idx = np.arange(i + h, min(i + h * w, N - 1) + 1, h)
+        if not idx.size or (idx[-1] < N - 1 and len(idx) < w):
+            idx = np.append(idx, N - 1)
+        if len(index) == 1:
+            predicted = Q[0] + QD[0] * (t[idx] - t[0])[:, None]
         else:
             n = len(idx)
-            predicted = hermite(np.full(n, pc.t[i - 1]), Q[i - 1], QD[i - 1],
-                                np.full(n, pc.t[i]), Q[i], QD[i], pc.t[idx])
-        window = take(pc, idx)
+            a, b = index[-2], index[-1]
+            predicted = hermite(np.full(n, t[a]), Q[-2], QD[-2], np.full(n, t[b]), Q[-1], QD[-1],
+                                t[idx])
+        window = take(prescribed, idx)
         Qw, converged, screws = newton(problem, predicted, window, tol, COARSE_ITERATIONS)
         qd, regular = velocities(problem, screws, window, tol)
-        jump = _jumps(problem, pc.t[idx], Qw, qd, pc.t[i], Q[i], QD[i])
-        good = _leading(converged & regular & (jump <= tol.max_step))
+        distance = np.max(np.abs(Qw - predicted) / weights, axis=1)
+        good = _leading(converged & regular & (distance <= tol.max_step))
         if good == 0:
-            if w == 1:
+            if w > 1:
+                w = 1
+            elif h > 1:
+                h //= 2
+            else:
                 break
-            w = max(1, w // 4)
             continue
-        Q[i + 1:i + 1 + good], QD[i + 1:i + 1 + good] = Qw[:good], qd[:good]
-        i += good
-        w = min(2 * w, MAX_WINDOW) if good == len(idx) else good
-    return Q, QD, i + 1
+        index.extend(int(k) for k in idx[:good])
+        Q.extend(Qw[:good])
+        QD.extend(qd[:good])
+        i = int(idx[good - 1])
+        if good == len(idx):
+            w, h = min(2 * w, MAX_WINDOW), min(2 * h, stride)
+        else:
+            w = good
+    return np.array(index), np.array(Q), np.array(QD)
 
 
 def segment(problem: Problem, prescribed: Prescribed, q0, tol: Tolerances = DEFAULT):
@@ -354,32 +378,23 @@ def segment(problem: Problem, prescribed: Prescribed, q0, tol: Tolerances = DEFA
     accepted[0] = True
     if N == 1:
         return Q, accepted
-    _, _, screws0 = newton(problem, q0[None], take(prescribed, slice(0, 1)), tol, 0)
-    qd0 = velocities(problem, screws0, take(prescribed, slice(0, 1)), tol)[0][0]
-    stride = STRIDE if N > 4 * STRIDE else 1
-    coarse = np.arange(0, N, stride)
-    if coarse[-1] != N - 1:
-        coarse = np.append(coarse, N - 1)
-    Qc, QDc, solved = _coarse(problem, take(prescribed, coarse), q0, qd0, tol)
-    if solved < 2:
+    first = take(prescribed, slice(0, 1))
+    _, _, screws0 = newton(problem, q0[None], first, tol, 0)
+    qd0 = velocities(problem, screws0, first, tol)[0][0]
+    coarse, Qc, QDc = _coarse(problem, prescribed, q0, qd0, STRIDE, tol)
+    if len(coarse) < 2:
         return Q, accepted
-    last = int(coarse[solved - 1])
     t = prescribed.t
+    last = int(coarse[-1])
     fine = np.arange(1, last + 1)
-    if stride == 1:
-        Qf = Qc[1:solved]
-        qd = QDc[1:solved]
-        converged = regular = np.ones(len(fine), dtype=bool)
-    else:
-        interval = np.searchsorted(coarse[:solved], fine, side="left") - 1
-        interval = np.clip(interval, 0, solved - 2)
-        a, b = interval, interval + 1
-        predicted = hermite(t[coarse[a]], Qc[a], QDc[a], t[coarse[b]], Qc[b], QDc[b], t[fine])
-        on_coarse = np.flatnonzero(fine == coarse[b])
-        predicted[on_coarse] = Qc[b[on_coarse]]
-        rows = take(prescribed, fine)
-        Qf, converged, screws = newton(problem, predicted, rows, tol, FILL_ITERATIONS)
-        qd, regular = velocities(problem, screws, rows, tol)
+    b = np.searchsorted(coarse, fine, side="left")      # fine ∈ (coarse[b − 1], coarse[b]]
+    a = b - 1
+    predicted = hermite(t[coarse[a]], Qc[a], QDc[a], t[coarse[b]], Qc[b], QDc[b], t[fine])
+    on_coarse = fine == coarse[b]
+    predicted[on_coarse] = Qc[b[on_coarse]]
+    rows = take(prescribed, fine)
+    Qf, converged, screws = newton(problem, predicted, rows, tol, FILL_ITERATIONS)
+    qd, regular = velocities(problem, screws, rows, tol)
     jump = _jumps(problem, t[fine], Qf, qd, t[0], q0, qd0)
     Q[fine] = Qf
     accepted[fine] = converged & regular & (jump <= min(tol.max_step, GUARD))
