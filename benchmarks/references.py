@@ -116,3 +116,87 @@ def run_rtb(linkage, prescribed, q_start):
         qdd = np.linalg.solve(J, np.concatenate([a_p[k], alpha[k]]) - J_dot @ qd)
         Q[k], QD[k], QDD[k] = q, qd, qdd
     return Q, QD, QDD
+
+
+def _secant(Q, k, q_start):
+    """Predictor for sample k: the previous solution advanced by the last step (``2 q_{k−1} −
+    q_{k−2}``), the start for k = 0 — what a user's trajectory loop does without rates."""
+    if k == 0:
+        return np.array(q_start, dtype=float)
+    if k == 1:
+        return Q[0].copy()
+    return 2 * Q[k - 1] - Q[k - 2]
+
+
+def _batched_rates(J, v_p, w, drift_of):
+    """``q̇ = J⁻¹ [v_p ; ω]`` for all samples in one stacked solve, then the drifts (per sample,
+    they need q̇) and ``q̈ = J⁻¹ ([a_p ; α] − drift)`` likewise."""
+    QD = np.linalg.solve(J, np.concatenate([v_p, w], axis=1)[..., None])[..., 0]
+    return QD, drift_of(QD)
+
+
+def run_pinocchio_batched(linkage, prescribed, q_start):
+    """Pinocchio with a predictor and batched rates: Newton IK per sample from the secant
+    predictor, the Jacobians kept, then ``q̇`` and ``q̈`` by stacked solves (the drift
+    ``J̇ q̇`` per sample from ``forwardKinematics(q, q̇, 0)``); returns q, q̇, q̈ (N, 6)."""
+    import pinocchio as pin
+
+    model, frame = pinocchio_model(linkage)
+    data = model.createData()
+    T, v_p, w, a_p, alpha = point_targets(prescribed)
+    world = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+    local = pin.ReferenceFrame.LOCAL
+    zero = np.zeros(model.nv)
+    N = T.shape[0]
+    Q = np.empty((N, model.nq))
+    J = np.empty((N, 6, model.nv))
+    scale = linkage.length_scale
+    for k in range(N):
+        q = _secant(Q, k, q_start)
+        target = pin.SE3(T[k, :3, :3].copy(), T[k, :3, 3].copy())
+        for _ in range(30):
+            pin.forwardKinematics(model, data, q)
+            pin.updateFramePlacement(model, data, frame)
+            error = pin.log6(data.oMf[frame].actInv(target)).vector
+            if np.linalg.norm(error[3:]) + np.linalg.norm(error[:3]) / scale < TOL:
+                break
+            q = q + np.linalg.solve(pin.computeFrameJacobian(model, data, q, frame, local), error)
+        Q[k] = q
+        J[k] = pin.computeFrameJacobian(model, data, q, frame, world)
+
+    def drifts(QD):
+        out = np.empty((N, 6))
+        for k in range(N):
+            pin.forwardKinematics(model, data, Q[k], QD[k], zero)
+            out[k] = pin.getFrameClassicalAcceleration(model, data, frame, world).vector
+        return out
+
+    QD, drift = _batched_rates(J, v_p, w, drifts)
+    QDD = np.linalg.solve(J, (np.concatenate([a_p, alpha], axis=1) - drift)[..., None])[..., 0]
+    return Q, QD, QDD
+
+
+def run_rtb_batched(linkage, prescribed, q_start):
+    """The Robotics Toolbox with a predictor and batched rates: its compiled Newton–Raphson IK
+    (``ETS.ik_NR``) per sample from the secant predictor, ``jacob0`` and ``hessian0`` per
+    sample, then ``q̇`` and ``q̈`` by stacked solves; returns q, q̇, q̈ (N, 6)."""
+    ets = rtb_ets(linkage)
+    T, v_p, w, a_p, alpha = point_targets(prescribed)
+    N = T.shape[0]
+    n = len(linkage.pairs)
+    Q = np.empty((N, n))
+    J = np.empty((N, 6, n))
+    H = np.empty((N, n, 6, n))
+    for k in range(N):
+        solution = ets.ik_NR(T[k], q0=_secant(Q, k, q_start), ilimit=30, slimit=1, tol=TOL**2,
+                             joint_limits=False)
+        Q[k] = solution[0]
+        J[k] = ets.jacob0(Q[k])
+        H[k] = ets.hessian0(Q[k])
+
+    def drifts(QD):     # J̇ q̇ = (Σ_i H_i q̇_i) q̇
+        return np.einsum("nijk,ni,nk->nj", H, QD, QD)
+
+    QD, drift = _batched_rates(J, v_p, w, drifts)
+    QDD = np.linalg.solve(J, (np.concatenate([a_p, alpha], axis=1) - drift)[..., None])[..., 0]
+    return Q, QD, QDD

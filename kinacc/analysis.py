@@ -28,10 +28,15 @@ from .geometry.adams import adams_style, perpendicular_difference
 from .geometry.screw import lie_product
 from .model.linkage import Linkage
 from .model.motion import Branch, Motion, TimeGrid
+from .solve.batch import continue_to, follow
 from .solve.equations import Problem, RateSystem
 from .solve.kinematics import screws_at
-from .solve.batch import continue_to, follow
-from .solve.position import check_reference_closure, closure_residual, prescribe, solve_start
+from .solve.position import (
+    check_reference_closure,
+    closure_residual,
+    prescribe,
+    solve_start,
+)
 from .solve.tolerances import DEFAULT, Tolerances
 
 #: Samples per batch of the motion evaluation, the wrist closed form and the rates stage, and per

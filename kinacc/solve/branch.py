@@ -54,8 +54,7 @@ def _search(problem: Problem, prescribed: Prescribed, tol: Tolerances,
             starts: int = SEARCH_STARTS) -> list:
     """Newton (the step of :func:`kinacc.solve.position.newton`, trust region 0.5) from ``starts``
     seeded random configurations at once; the distinct converged, non-singular solutions."""
-    from .kinematics import link_poses, pair_axes, pair_screws
-    from .position import closure_error
+    from .kinematics import pair_axes, pair_screws
 
     linkage = problem.linkage
     rng = np.random.default_rng(SEARCH_SEED)
@@ -65,28 +64,7 @@ def _search(problem: Problem, prescribed: Prescribed, tol: Tolerances,
     Q = np.array([np.where(angular, rng.uniform(-math.pi, math.pi, n), rng.uniform(-scale, scale, n))
                   for _ in range(starts)]).reshape(starts, n)
     Q[:, list(problem.known)] = prescribed.q[0]
-    rows = _repeat(prescribed, starts)
-    u = list(problem.unknown)
-    rw = problem.row_weights()
-    cw = problem.column_weights()[u]
-    residual = np.full(starts, np.inf)
-    active = np.arange(starts)
-    for iteration in range(SEARCH_ITERATIONS + 1):
-        if not active.size:
-            break
-        q = Q[active]
-        error = closure_error(problem, q, _take(rows, active), link_poses(linkage, q)) * rw
-        residual[active] = np.linalg.norm(error, axis=-1)
-        going = (residual[active] >= tol.position) & np.isfinite(residual[active])
-        active, q, error = active[going], q[going], error[going]
-        if iteration == SEARCH_ITERATIONS or not active.size or not u:
-            break
-        J = problem.jacobian(pair_screws(linkage, pair_axes(linkage, q)))
-        A = problem.weighted_unknown(J)
-        dx = (np.linalg.pinv(A) @ error[..., None])[..., 0]
-        size = np.max(np.abs(dx), axis=-1)
-        dx *= np.minimum(1.0, SEARCH_STEP_LIMIT / np.where(size > 0, size, 1.0))[:, None]
-        Q[np.ix_(active, u)] += dx * cw
+    Q, residual = newton_from(problem, Q, _repeat(prescribed, starts), tol, SEARCH_ITERATIONS)
     converged = np.flatnonzero(residual < tol.position)
     found = []
     if converged.size:
@@ -99,6 +77,48 @@ def _search(problem: Problem, prescribed: Prescribed, tol: Tolerances,
                 found.append(Solution(row, None, float(c)))
     found.sort(key=lambda s: tuple(np.round(s.q, 6)))
     return found
+
+
+def newton_from(problem: Problem, Q, rows: Prescribed, tol: Tolerances = DEFAULT,
+                iterations: int = SEARCH_ITERATIONS, step_limit: float = SEARCH_STEP_LIMIT):
+    """Newton (the step of :func:`kinacc.solve.position.newton`: the least-squares solution of
+    ``J_u dq_u = log(T* · T(q)⁻¹)``, minimum-norm where ``J_u`` is rank-deficient, each step
+    cut to ``step_limit`` weighted) from the starts ``Q`` (M, n) at once, each at the instant
+    of its row of ``rows``; a start stops once its residual is below ``tol.position``.
+
+    Returns
+    -------
+    Q : ndarray, shape (M, n)
+    residual : ndarray, shape (M,)
+        Weighted; inf where it never became finite.
+    """
+    from .kinematics import link_poses, pair_axes, pair_screws
+    from .position import closure_error
+
+    linkage = problem.linkage
+    Q = np.array(Q, dtype=float)
+    u = list(problem.unknown)
+    rw = problem.row_weights()
+    cw = problem.column_weights()[u]
+    residual = np.full(len(Q), np.inf)
+    active = np.arange(len(Q))
+    for iteration in range(iterations + 1):
+        if not active.size:
+            break
+        q = Q[active]
+        error = closure_error(problem, q, _take(rows, active), link_poses(linkage, q)) * rw
+        residual[active] = np.linalg.norm(error, axis=-1)
+        going = (residual[active] >= tol.position) & np.isfinite(residual[active])
+        active, q, error = active[going], q[going], error[going]
+        if iteration == iterations or not active.size or not u:
+            break
+        J = problem.jacobian(pair_screws(linkage, pair_axes(linkage, q)))
+        A = problem.weighted_unknown(J)
+        dx = (np.linalg.pinv(A) @ error[..., None])[..., 0]
+        size = np.max(np.abs(dx), axis=-1)
+        dx *= np.minimum(1.0, step_limit / np.where(size > 0, size, 1.0))[:, None]
+        Q[np.ix_(active, u)] += dx * cw
+    return Q, residual
 
 
 def _repeat(prescribed: Prescribed, count: int) -> Prescribed:

@@ -28,7 +28,7 @@ import numpy as np
 from ..core.errors import AnalysisError, InputError
 from .equations import Problem
 from .kinematics import pair_axes, pair_screws
-from .position import Prescribed, newton
+from .position import Prescribed
 from .tolerances import DEFAULT, Tolerances
 
 #: Assemblies tried for the generic rank (the start guess, then seeded random starts).
@@ -88,12 +88,12 @@ def free_assemblies(problem: Problem, prescribed: Prescribed, guess, tol: Tolera
     for _ in range(GENERIC_STARTS - 1):
         starts.append(np.where(angular, rng.uniform(-math.pi, math.pi, n),
                                rng.uniform(-1, 1, n) * linkage.length_scale))
-    found = []
-    for start in starts:
-        result = newton(free, start, row, tol, step_limit=0.5)
-        if result.converged:
-            found.append(result.q)
-    return found
+    # all starts at once: the per-sample newton's step, trust region and stop
+    from .branch import _repeat, newton_from
+
+    Q, residual = newton_from(free, np.array(starts), _repeat(row, len(starts)), tol,
+                              tol.max_iterations, step_limit=0.5)
+    return [q for q, r in zip(Q, residual) if r < tol.position]
 
 
 def _input_sets(Js, mobility: int, names, tol: Tolerances, limit: int) -> list:
