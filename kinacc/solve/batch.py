@@ -46,6 +46,7 @@ import numpy as np
 
 from .equations import Problem, _svd_condition
 from .kinematics import _times_constant, screws_of_frames, tree_frames
+from .normal import Cholesky
 from .position import Prescribed, advance, rates_at
 from .tolerances import DEFAULT, Tolerances
 
@@ -154,61 +155,71 @@ def closure(problem: Problem, q, pose=None):
 
 
 class LeastSquares:
-    """``A x = b`` for a stack of weighted ``J_u`` (N, r, u) of full column rank, batched.
-
-    Square (a 6-pair arm): ``x = A⁻¹ b``, with ``cond₂ ≤ κ = ‖A‖_F ‖A⁻¹‖_F ≤ u cond₂``.
-    Otherwise the normal equations ``M = AᵀA``, ``x = M⁻¹ Aᵀ b`` (the least-squares solution
-    of a full-rank A), with ``cond₂(A)² = cond₂(M) ≤ ‖M‖_F ‖M⁻¹‖_F ≤ u cond₂(M)``, so
-    ``κ = (‖M‖_F ‖M⁻¹‖_F)^½``. ``bound`` is κ; where it exceeds :data:`EXACT_BOUND` (cond₂ ≥
-    1e6 / u, or M too ill-conditioned for its inverse to be trusted), :meth:`condition` gives
-    the exact cond₂ by SVD, and samples whose inverse fails are NaN.
+    """``A x = b`` in the least-squares sense for a stack of weighted ``J_u`` (N, r, u) of full
+    column rank, by the normal equations (:class:`kinacc.solve.normal.Cholesky`: vectorised
+    over the stack, an order of magnitude faster than LAPACK's per-matrix calls). Accurate to
+    ~ε cond₂² — ample for Newton steps, predictors and the jump check (the reported rates come
+    from :class:`kinacc.solve.equations.RateSystem`); cond₂ is judged by the factor's bound κ
+    (cond₂ ≤ κ ≤ u cond₂), and by SVD where κ exceeds :data:`EXACT_BOUND`.
     """
 
     def __init__(self, A):
         self.A = A
-        N, r, u = A.shape
-        self.square = r == u
-        M = A if self.square else np.swapaxes(A, -1, -2) @ A
+        M = np.swapaxes(A, -1, -2) @ A
         finite = np.isfinite(M).all(axis=(1, 2))
         if not finite.all():
-            M = np.where(finite[:, None, None], M, np.eye(u))
-        try:
-            with np.errstate(all="ignore"):
-                inverse = np.linalg.inv(M)
-        except np.linalg.LinAlgError:       # an exactly singular matrix in the stack
-            inverse = np.stack([_safe_inverse(m) for m in M]) if N else M
-        inverse[~finite] = np.nan
-        self.inverse = inverse
-        with np.errstate(all="ignore"):
-            kappa = np.sqrt(np.einsum("nij,nij->n", M, M) * np.einsum("nij,nij->n", inverse, inverse))
-        self.bound = kappa if self.square else np.sqrt(kappa)
+            M[~finite] = np.eye(A.shape[-1])
+        self.factor = Cholesky(M)
+        self.factor.failed |= ~finite
 
     def solve(self, b):
-        """``x`` for right-hand sides ``b`` (N, r)."""
-        if not self.square:
-            b = np.einsum("nji,nj->ni", self.A, b)
-        return np.einsum("nij,nj->ni", self.inverse, b)
+        """``x`` for right-hand sides ``b`` (N, r); NaN where the factorisation failed."""
+        x = self.factor.solve(np.einsum("nji,nj->ni", self.A, b))
+        x[self.factor.failed] = np.nan
+        return x
 
     def regular(self, limit):
         """Samples whose cond₂ is at most ``limit``, shape (N,) bool: by the bound, and
         exactly (SVD) where the bound exceeds ``min(limit, EXACT_BOUND)``."""
-        ok = self.bound <= min(limit, EXACT_BOUND)
+        ok = self.factor.bound() <= min(limit, EXACT_BOUND)
         check = np.flatnonzero(~ok & np.isfinite(self.A).all(axis=(1, 2)))
         if check.size:
             ok[check] = _svd_condition(self.A[check]) <= limit
         return ok
 
 
-def _safe_inverse(m):
-    try:
-        return np.linalg.inv(m)
-    except np.linalg.LinAlgError:
-        return np.full_like(m, np.nan)
+def weighted_jacobian(problem: Problem, screws):
+    """The weighted ``J_u`` (:meth:`Problem.weighted_unknown` of :meth:`Problem.jacobian`)
+    straight from the pair screws, shape (N, 6m, n_u): constraint c's block of column k is
+    ``σ_c(k) $_k`` (``theory.md``), rows and columns weighted. Written as its transpose, one
+    contiguous product per constraint, where the general route moves strided views (several
+    times slower on stacks of thousands)."""
+    u = list(problem.unknown)
+    n = len(problem.linkage.pairs)
+    cw = problem.column_weights()[u]
+    rw = problem.row_weights()[:6]
+    S = screws[:, u, :]
+    At = np.empty((len(screws), len(u), problem.n_rows))
+    for row, c in enumerate(problem.constraints):
+        coef = (c.signs(n)[u] * cw)[:, None] * rw[None, :]
+        np.multiply(S, coef, out=At[:, :, 6 * row:6 * row + 6])
+    return np.swapaxes(At, -1, -2)
+
+
+def driven_terms(problem: Problem, screws, rates):
+    """``J_in ω_in`` (or ``J_in α_in``), unweighted, shape (N, 6m): the driven pairs' part of
+    the velocity (acceleration) equations, moved to the right-hand side."""
+    known = list(problem.known)
+    n = len(problem.linkage.pairs)
+    out = np.empty((len(screws), problem.n_rows))
+    S = screws[:, known, :]
+    for row, c in enumerate(problem.constraints):
+        out[:, 6 * row:6 * row + 6] = np.einsum("nki,nk->ni", S, rates * c.signs(n)[known])
+    return out
 
 
 def _system(problem: Problem, screws):
-    J = problem.jacobian(screws)
-    return J, LeastSquares(problem.weighted_unknown(J))
+    return LeastSquares(weighted_jacobian(problem, screws))
 
 
 def newton(problem: Problem, Q, prescribed: Prescribed, tol: Tolerances = DEFAULT,
@@ -245,7 +256,7 @@ def newton(problem: Problem, Q, prescribed: Prescribed, tol: Tolerances = DEFAUL
         if not go.any():
             break
         active = active[go]
-        _, system = _system(problem, here[go])
+        system = _system(problem, here[go])
         with np.errstate(all="ignore"):
             step = system.solve(error[go]) * cw
         if len(u) == Q.shape[1]:
@@ -265,10 +276,10 @@ def velocities(problem: Problem, screws, prescribed: Prescribed, tol: Tolerances
     regular : ndarray, shape (N,) bool
     """
     known, unknown = list(problem.known), list(problem.unknown)
-    J, system = _system(problem, screws)
+    system = _system(problem, screws)
     rhs = prescribed.V
     if known:
-        rhs = rhs - np.einsum("nij,nj->ni", J[:, :, known], prescribed.qd)
+        rhs = rhs - driven_terms(problem, screws, prescribed.qd)
     qd = np.zeros((len(screws), len(problem.linkage.pairs)))
     with np.errstate(all="ignore"):
         qd[:, unknown] = system.solve(rhs * problem.row_weights()) * problem.column_weights()[unknown]

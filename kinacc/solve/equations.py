@@ -23,6 +23,7 @@ from ..core.errors import AnalysisError
 from ..core.record import frozen
 from ..geometry.screw import lie_screw
 from ..model.linkage import Linkage
+from .normal import Cholesky
 from .tolerances import DEFAULT, Tolerances
 
 
@@ -91,10 +92,12 @@ class Problem:
         """Unweighted constraint Jacobian ``[σ_k $]``, shape (N, 6m, n)."""
         n = len(self.linkage.pairs)
         columns = np.swapaxes(screws, -1, -2)  # (N, 6, n)
-        blocks = [columns * c.signs(n) for c in self.constraints]
-        if len(blocks) == 1:
-            return blocks[0]
-        return np.concatenate(blocks, axis=-2) if blocks else np.zeros(screws.shape[:-2] + (0, n))
+        # written into a C-contiguous stack: the products of strided views downstream (the
+        # rate equations' einsums) run several times slower than on contiguous rows
+        J = np.empty(screws.shape[:-2] + (self.n_rows, n))
+        for row, c in enumerate(self.constraints):
+            np.multiply(columns, c.signs(n), out=J[..., 6 * row:6 * row + 6, :])
+        return J
 
     def weighted_unknown(self, J) -> np.ndarray:
         """``J_u`` with rows and columns weighted (:meth:`row_weights`, :meth:`column_weights`),
@@ -213,8 +216,9 @@ class RateSystem:
         equations where they are well conditioned, by SVD where not.
 
         ``J_u`` has full column rank wherever the analysis is regular, and its least-squares
-        solution is then ``x = M⁻¹ Aᵀ b`` with ``M = AᵀA``; ``cond₂(A)² = cond₂(M) ≤
-        ‖M‖_F ‖M⁻¹‖_F``, so a sample whose bound ``(‖M‖_F ‖M⁻¹‖_F)^½`` is at most
+        solution is then ``x = M⁻¹ Aᵀ b`` with ``M = AᵀA``, factored by a Cholesky
+        decomposition vectorised over the samples (:class:`kinacc.solve.normal.Cholesky`),
+        whose bound gives ``cond₂(A) ≤ κ ≤ u cond₂(A)``. A sample with κ at most
         :data:`EXACT_CONDITION` has cond₂(A) ≤ 1e4 for certain, and its solution from M (one
         step of iterative refinement in :meth:`solve`: the error ~ε cond₂² of the normal
         equations becomes ~ε cond₂) is the SVD's to rounding. The others (near-singular or
@@ -223,29 +227,39 @@ class RateSystem:
         residual.
         """
         A = self.A
-        At = np.swapaxes(A, -1, -2)
-        M = At @ A
         self.norm_A = np.sqrt(np.einsum("nij,nij->n", A, A))
-        try:
-            with np.errstate(all="ignore"):
-                inverse = np.linalg.inv(M)
-                bound = np.sqrt(np.sqrt(np.einsum("nij,nij->n", M, M)
-                                        * np.einsum("nij,nij->n", inverse, inverse)))
-            suspect = np.flatnonzero(~(bound <= EXACT_CONDITION))
-            self.pseudo = inverse @ At
-        except np.linalg.LinAlgError:
-            suspect = np.arange(self.N)
-            self.pseudo = np.zeros_like(At)
+        M = np.swapaxes(A, -1, -2) @ A
+        finite = np.isfinite(M).all(axis=(1, 2))
+        if not finite.all():
+            M[~finite] = np.eye(A.shape[-1])
+        self.normal = Cholesky(M)
+        bound = np.where(finite, self.normal.bound(), np.nan)
+        suspect = np.flatnonzero(~(bound <= EXACT_CONDITION))
+        self.suspect = suspect
         self.singular = suspect[:0]
         if suspect.size:
             U, S, Vt = np.linalg.svd(A[suspect], full_matrices=False)
             keep = S > S[:, :1] / tol.condition
             Sinv = np.where(keep, 1.0 / np.where(keep, S, 1.0), 0.0)
-            self.pseudo[suspect] = np.swapaxes(Vt, -1, -2) @ (Sinv[..., None] * np.swapaxes(U, -1, -2))
+            self.pseudo = np.swapaxes(Vt, -1, -2) @ (Sinv[..., None] * np.swapaxes(U, -1, -2))
             exact = _ratio(S)
             self.singular = suspect[~(exact <= tol.condition)]
             if len(suspect) == self.N:
                 self._condition = exact
+
+    def _least_squares(self, b):
+        """``x`` of :meth:`_factor_svd`'s routes for right-hand sides ``b`` (N, r), weighted."""
+        A = self.A
+        with np.errstate(all="ignore"):
+            x = self.normal.solve(np.einsum("nji,nj->ni", A, b))
+            r = np.einsum("nij,nj->ni", A, x) - b
+            x -= self.normal.solve(np.einsum("nji,nj->ni", A, r))
+        s = self.suspect
+        if s.size:
+            x[s] = np.einsum("nij,nj->ni", self.pseudo, b[s])
+            x[s] -= np.einsum("nij,nj->ni", self.pseudo,
+                              np.einsum("nij,nj->ni", A[s], x[s]) - b[s])
+        return x
 
     def _factor_square(self, tol):
         """Square systems (a 6-pair arm): the inverse, and which samples are singular.
@@ -299,9 +313,8 @@ class RateSystem:
         if self.inverse is not None:
             xw = (self.inverse @ b[..., None])[..., 0]
             r = np.einsum("nij,nj->ni", self.A, xw) - b
-        else:      # pseudo-inverse, one step of iterative refinement (see _factor_svd)
-            xw = np.einsum("nij,nj->ni", self.pseudo, b)
-            xw -= np.einsum("nij,nj->ni", self.pseudo, np.einsum("nij,nj->ni", self.A, xw) - b)
+        else:
+            xw = self._least_squares(b)
             r = np.einsum("nij,nj->ni", self.A, xw) - b
         scale = np.linalg.norm(b, axis=-1) + self.norm_A * np.linalg.norm(xw, axis=-1)
         residual = np.linalg.norm(r, axis=-1) / np.where(scale > 0, scale, 1.0)
