@@ -138,13 +138,16 @@ def every_linkage(sizes, before_samples, rounds):
         linkage, motion = load(resolve(name))
         closed = wrist.detect(problem_for(linkage, motion)) is not None
         after = {n: [] for n in sizes}
+        cpu = {n: [] for n in sizes}
         before = []
         for _ in range(rounds):
             if not closed:
                 seconds, old = median_time(lambda: per_sample(linkage, motion, before_samples), 1)
                 before.append(seconds / before_samples)
             for n in sizes:
+                start = time.process_time()
                 seconds, new = median_time(lambda: analyse(linkage, motion, intervals=n - 1), 1)
+                cpu[n].append((time.process_time() - start) / n)
                 after[n].append(seconds / n)
         agreement = None
         if not closed:  # the same grid both ways
@@ -153,6 +156,7 @@ def every_linkage(sizes, before_samples, rounds):
                                   / max(1.0, float(np.max(np.abs(getattr(old, k))))))
                             for k in ("q", "qd", "qdd"))
         rows[name] = {"after": {n: statistics.median(v) for n, v in after.items()},
+                      "cpu": {n: statistics.median(v) for n, v in cpu.items()},
                       "before": statistics.median(before) if before else None,
                       "ratio": (statistics.median(b / a for b, a in zip(before, after[max(sizes)]))
                                 if before else None),
@@ -220,10 +224,13 @@ def main():
     print(f"\n2. every shipped linkage: analyse (position + rates + Adams-style), µs per sample "
           f"(median of {args.linkage_rounds} alternating rounds); before = the per-sample "
           f"continuation on {args.before_samples} samples")
-    print(f"{'linkage':>20} " + " ".join(f"{f'after {n}':>13}" for n in sizes)
+    print("   (after: wall-clock, and in brackets the process's CPU time, which a shared machine's "
+          "other load inflates less)")
+    print(f"{'linkage':>20} " + " ".join(f"{f'after {n}':>17}" for n in sizes)
           + f" {'before':>9} {'before/after':>13}  max |Δ| / max(1, |x|) of q, q̇, q̈")
     for name, row in every_linkage(sizes, args.before_samples, args.linkage_rounds).items():
-        after = " ".join(f"{row['after'][n] * 1e6:>13.2f}" for n in sizes)
+        after = " ".join(f"{row['after'][n] * 1e6:>9.2f} ({row['cpu'][n] * 1e6:5.2f})"
+                         for n in sizes)
         if row["closed"]:
             print(f"{name:>20} {after} {'(closed form)':>23}")
         else:
