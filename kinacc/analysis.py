@@ -2,7 +2,8 @@
 
 :func:`analyse` is the library's entry point; the CLI and the report only call it and read its
 :class:`Result`. The position stage is an array operation for wrist-partitioned arms (closed form at every
-sample, the branch matched sample to sample) and a per-sample Newton continuation otherwise;
+sample, the branch matched sample to sample) and a batched Newton continuation otherwise
+(:mod:`kinacc.solve.batch`: all samples at once, the per-sample path where a sample needs it);
 the velocity, acceleration and Adams-style stages are array operations over the reported
 samples, in batches of :data:`CHUNK` samples so that memory stays bounded on long grids.
 

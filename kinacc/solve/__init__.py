@@ -3,7 +3,11 @@
 * :mod:`.kinematics` — forward kinematics and pair screws over the link–pair graph;
 * :mod:`.equations` — the constraint equations (pose, loops) and their batched rate solution
   ``J ω = V``, ``J α = A_R − L``;
-* :mod:`.position` — Newton iteration and continuation along the motion;
+* :mod:`.normal` — stacked normal equations, by a Cholesky factor vectorised over samples;
+* :mod:`.position` — Newton iteration and the per-sample continuation along the motion (the
+  reference, and the fallback where the batched one hands a sample over);
+* :mod:`.batch` — the batched Newton continuation: every sample at once, the per-sample
+  acceptance checked at each;
 * :mod:`.mobility` — inputs against n − rank of the loop equations;
 * :mod:`.solution` — a solution of the position equations and the distance between two;
 * :mod:`.branch` — every solution at an instant (closed forms, else a seeded search), which

@@ -9,6 +9,10 @@ in the weighted least-squares sense for the unknown pairs. Along the motion the 
 previous sample, advanced by its velocity, starts the next; a step that does not converge or
 moves further than ``Tolerances.max_step`` from that prediction is halved (sub-stepping), so
 the branch chosen at the start is the one followed.
+
+:func:`follow` and :func:`advance` are this continuation one sample at a time: the reference
+that :mod:`kinacc.solve.batch` (every sample at once) reproduces, and its fallback wherever a
+sample needs the sub-stepping or fails — the errors raised come from here.
 """
 
 from __future__ import annotations
