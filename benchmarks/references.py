@@ -46,6 +46,23 @@ def pinocchio_model(linkage):
     return model, frame
 
 
+def pinocchio_ik(model, data, frame, T, q, scale):
+    """Newton IK with Pinocchio from ``q`` to the pose ``T`` (4, 4): ``q ← q + J⁻¹ log6``
+    (local frame) until the error is below :data:`TOL`."""
+    import pinocchio as pin
+
+    target = pin.SE3(T[:3, :3].copy(), T[:3, 3].copy())
+    local = pin.ReferenceFrame.LOCAL
+    for _ in range(30):
+        pin.forwardKinematics(model, data, q)
+        pin.updateFramePlacement(model, data, frame)
+        error = pin.log6(data.oMf[frame].actInv(target)).vector
+        if np.linalg.norm(error[3:]) + np.linalg.norm(error[:3]) / scale < TOL:
+            break
+        q = q + np.linalg.solve(pin.computeFrameJacobian(model, data, q, frame, local), error)
+    return q
+
+
 def run_pinocchio(linkage, prescribed, q_start):
     """Per-sample IK + velocity + acceleration with Pinocchio; returns q, q̇, q̈ (N, 6)."""
     import pinocchio as pin
@@ -54,22 +71,13 @@ def run_pinocchio(linkage, prescribed, q_start):
     data = model.createData()
     T, v_p, w, a_p, alpha = point_targets(prescribed)
     world = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
-    local = pin.ReferenceFrame.LOCAL
     zero = np.zeros(model.nv)
     N = T.shape[0]
     Q, QD, QDD = (np.empty((N, model.nq)) for _ in range(3))
     q = np.array(q_start, dtype=float)
     scale = linkage.length_scale
     for k in range(N):
-        target = pin.SE3(T[k, :3, :3].copy(), T[k, :3, 3].copy())
-        for _ in range(30):
-            pin.forwardKinematics(model, data, q)
-            pin.updateFramePlacement(model, data, frame)
-            error = pin.log6(data.oMf[frame].actInv(target)).vector
-            if np.linalg.norm(error[3:]) + np.linalg.norm(error[:3]) / scale < TOL:
-                break
-            J = pin.computeFrameJacobian(model, data, q, frame, local)
-            q = q + np.linalg.solve(J, error)
+        q = pinocchio_ik(model, data, frame, T[k], q, scale)
         J = pin.computeFrameJacobian(model, data, q, frame, world)
         qd = np.linalg.solve(J, np.concatenate([v_p[k], w[k]]))
         pin.forwardKinematics(model, data, q, qd, zero)
@@ -145,23 +153,13 @@ def run_pinocchio_batched(linkage, prescribed, q_start):
     data = model.createData()
     T, v_p, w, a_p, alpha = point_targets(prescribed)
     world = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
-    local = pin.ReferenceFrame.LOCAL
     zero = np.zeros(model.nv)
     N = T.shape[0]
     Q = np.empty((N, model.nq))
     J = np.empty((N, 6, model.nv))
     scale = linkage.length_scale
     for k in range(N):
-        q = _secant(Q, k, q_start)
-        target = pin.SE3(T[k, :3, :3].copy(), T[k, :3, 3].copy())
-        for _ in range(30):
-            pin.forwardKinematics(model, data, q)
-            pin.updateFramePlacement(model, data, frame)
-            error = pin.log6(data.oMf[frame].actInv(target)).vector
-            if np.linalg.norm(error[3:]) + np.linalg.norm(error[:3]) / scale < TOL:
-                break
-            q = q + np.linalg.solve(pin.computeFrameJacobian(model, data, q, frame, local), error)
-        Q[k] = q
+        Q[k] = q = pinocchio_ik(model, data, frame, T[k], _secant(Q, k, q_start), scale)
         J[k] = pin.computeFrameJacobian(model, data, q, frame, world)
 
     def drifts(QD):

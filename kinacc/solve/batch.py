@@ -436,6 +436,9 @@ def follow(problem: Problem, motion, prescribed: Prescribed, q_start, tol: Toler
         if aligned and accepted[i]:
             stop = i + _leading(accepted[i:])
             Q[j + 1:base + stop] = batched[i:stop]
+            if progress is not None:         # after each sample, as the per-sample path
+                for k in range(j + 1, base + stop - 1):
+                    progress(k, N - 1)
             j = base + stop - 1
             qd = None
         else:
