@@ -123,6 +123,15 @@ def test_fallback_and_restarts_give_the_same_path(name, monkeypatch):
     got = batch.follow(problem, motion, prescribed, q0)
     assert len(calls) > 10
     assert np.max(np.abs(got - wanted)) < 1e-10
+    # never meeting the batched path again: restarts, short segments used up and renewed
+    segments = []
+    original_segment = batch.segment
+    monkeypatch.setattr(batch, "segment", lambda *a: segments.append(1) or original_segment(*a))
+    monkeypatch.setattr(batch, "ALIGN", -1.0)
+    monkeypatch.setattr(batch, "MIN_SPAN", 5)
+    got = batch.follow(problem, motion, prescribed, q0)
+    assert len(segments) > 5
+    assert np.max(np.abs(got - wanted)) < 1e-10
 
 
 @pytest.mark.parametrize("name", ["spherical-four-bar", "offset-wrist-6r", "slider-crank"])

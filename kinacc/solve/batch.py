@@ -66,6 +66,8 @@ GUARD = 0.03
 ALIGN = 1e-8
 #: Per-sample steps without meeting the batched path before it restarts.
 RESUME = 2 * STRIDE
+#: The shortest batched segment after a restart.
+MIN_SPAN = 256
 #: Above this bound of cond₂ (:class:`LeastSquares`), the exact cond₂ is computed (SVD).
 EXACT_BOUND = 1e6
 
@@ -426,11 +428,15 @@ def follow(problem: Problem, motion, prescribed: Prescribed, q_start, tol: Toler
     Q[0] = q_start
     j = 0                  # Q[:j + 1] is final
     base, batched, accepted, aligned, misses = 0, None, None, False, 0
-    qd = None              # the per-sample path's rates at Q[j], when it is the one stepping
-    while j < N - 1:
+    span = N               # samples per batched segment: after a restart, twice what the
+    qd = None              # last one gave (restarts cannot make the work quadratic)
+    while j < N - 1:       # qd: the per-sample path's rates at Q[j], when it is stepping
+        if batched is not None and j + 1 - base >= len(accepted):
+            span, batched = 2 * span, None         # the segment is used up: the next one
         if batched is None:
             base = j
-            batched, accepted = segment(problem, take(prescribed, slice(j, N)), Q[j], tol)
+            rows = take(prescribed, slice(j, min(N, j + span + 1)))
+            batched, accepted = segment(problem, rows, Q[j], tol)
             aligned, misses = True, 0
         i = j + 1 - base
         if aligned and accepted[i]:
@@ -451,7 +457,7 @@ def follow(problem: Problem, motion, prescribed: Prescribed, q_start, tol: Toler
             aligned = bool(gap <= ALIGN)
             misses = 0 if aligned else misses + 1
             if misses >= RESUME:
-                batched = None
+                span, batched = max(MIN_SPAN, 2 * (j - base)), None
         if progress is not None:
             progress(j, N - 1)
     return Q
