@@ -207,71 +207,77 @@ def main():
                         help="samples of the per-sample path in section 2")
     parser.add_argument("--rounds", type=int, default=10, help="whole-process repeats")
     parser.add_argument("--memory", action="store_true", help="also measure 1,000,000 samples")
+    parser.add_argument("--sections", type=int, nargs="+", default=[1, 2, 3, 4],
+                        help="which of the sections 1-4 to run (5 with --memory)")
     args = parser.parse_args()
 
     linkage, motion = load(resolve("fanuc"))
     print(f"machine: {os.cpu_count()} cores; numpy {np.__version__}; python {sys.version.split()[0]}")
-    print("\n1. kinacc library pipeline, FANUC motion (median; µs per sample)")
-    print(f"{'samples':>9} {'motion':>9} {'position':>9} {'rates':>9} {'total':>9}")
-    for n in args.sizes:
-        repeats = 7 if n <= 10_000 else 3
-        stage, _ = pipeline(linkage, motion, n, repeats)
-        print(f"{n:>9} " + " ".join(f"{stage[k] / n * 1e6:>9.2f}"
-                                    for k in ("motion", "position", "rates", "total")))
+    if 1 in args.sections:
+        print("\n1. kinacc library pipeline, FANUC motion (median; µs per sample)")
+        print(f"{'samples':>9} {'motion':>9} {'position':>9} {'rates':>9} {'total':>9}")
+        for n in args.sizes:
+            repeats = 7 if n <= 10_000 else 3
+            stage, _ = pipeline(linkage, motion, n, repeats)
+            print(f"{n:>9} " + " ".join(f"{stage[k] / n * 1e6:>9.2f}"
+                                        for k in ("motion", "position", "rates", "total")))
 
     largest = max(args.sizes)
     sizes = [n for n in args.sizes if n >= 10_000] or [largest]
-    print(f"\n2. every shipped linkage: analyse (position + rates + Adams-style), µs per sample "
-          f"(median of {args.linkage_rounds} alternating rounds); before = the per-sample "
-          f"continuation on {args.before_samples} samples")
-    print("   (after: wall-clock, and in brackets the process's CPU time, which a shared machine's "
-          "other load inflates less)")
-    print(f"{'linkage':>20} " + " ".join(f"{f'after {n}':>17}" for n in sizes)
-          + f" {'before':>9} {'before/after':>13}  max |Δ| / max(1, |x|) of q, q̇, q̈")
-    for name, row in every_linkage(sizes, args.before_samples, args.linkage_rounds).items():
-        after = " ".join(f"{row['after'][n] * 1e6:>9.2f} ({row['cpu'][n] * 1e6:5.2f})"
-                         for n in sizes)
-        if row["closed"]:
-            print(f"{name:>20} {after} {'(closed form)':>23}")
-        else:
-            print(f"{name:>20} {after} {row['before'] * 1e6:>9.1f} {row['ratio']:>12.0f}×  "
-                  f"{row['agreement']:.1e}")
+    if 2 in args.sections:
+        print(f"\n2. every shipped linkage: analyse (position + rates + Adams-style), µs per sample "
+              f"(median of {args.linkage_rounds} alternating rounds); before = the per-sample "
+              f"continuation on {args.before_samples} samples")
+        print("   (after: wall-clock, and in brackets the process's CPU time, which a shared machine's "
+              "other load inflates less)")
+        print(f"{'linkage':>20} " + " ".join(f"{f'after {n}':>17}" for n in sizes)
+              + f" {'before':>9} {'before/after':>13}  max |Δ| / max(1, |x|) of q, q̇, q̈")
+        for name, row in every_linkage(sizes, args.before_samples, args.linkage_rounds).items():
+            after = " ".join(f"{row['after'][n] * 1e6:>9.2f} ({row['cpu'][n] * 1e6:5.2f})"
+                             for n in sizes)
+            if row["closed"]:
+                print(f"{name:>20} {after} {'(closed form)':>23}")
+            else:
+                print(f"{name:>20} {after} {row['before'] * 1e6:>9.1f} {row['ratio']:>12.0f}×  "
+                      f"{row['agreement']:.1e}")
 
     import references as ref
 
-    plain = (("Pinocchio (Newton IK loop)", ref.run_pinocchio, "pinocchio"),
-             ("Robotics Toolbox (compiled ETS)", ref.run_rtb, "roboticstoolbox"))
-    fair = (("Pinocchio (predictor, batched rates)", ref.run_pinocchio_batched, "pinocchio"),
-            ("Robotics Toolbox (ik_NR, predictor, batched rates)", ref.run_rtb_batched,
-             "roboticstoolbox"))
-    print(f"\n3. reference tools ({args.reference_samples} samples), in "
-          f"{args.reference_rounds} rounds alternating with kinacc at {largest} samples (medians)")
-    for name, runs in (("fanuc", plain), ("offset-wrist-6r", plain + fair)):
-        print(f"   {name}:")
-        for label, value in references(name, runs, args.reference_samples, largest,
-                                       args.reference_rounds).items():
-            if value is None:
-                print(f"      {label}: not installed (pip install '.[bench]')")
-                continue
-            theirs, ours, ratio, error = value
-            verdict = "agree" if error <= 1e-9 else "DISAGREE"
-            print(f"      {label}: {theirs * 1e6:8.1f} µs/sample (kinacc {ours * 1e6:.2f}); "
-                  f"max |Δq, Δq̇, Δq̈| = {error:.1e} ({verdict}); kinacc is {ratio:.1f}× faster")
+    if 3 in args.sections:
+        plain = (("Pinocchio (Newton IK loop)", ref.run_pinocchio, "pinocchio"),
+                 ("Robotics Toolbox (compiled ETS)", ref.run_rtb, "roboticstoolbox"))
+        fair = (("Pinocchio (predictor, batched rates)", ref.run_pinocchio_batched, "pinocchio"),
+                ("Robotics Toolbox (ik_NR, predictor, batched rates)", ref.run_rtb_batched,
+                 "roboticstoolbox"))
+        print(f"\n3. reference tools ({args.reference_samples} samples), in "
+              f"{args.reference_rounds} rounds alternating with kinacc at {largest} samples (medians)")
+        for name, runs in (("fanuc", plain), ("offset-wrist-6r", plain + fair)):
+            print(f"   {name}:")
+            for label, value in references(name, runs, args.reference_samples, largest,
+                                           args.reference_rounds).items():
+                if value is None:
+                    print(f"      {label}: not installed (pip install '.[bench]')")
+                    continue
+                theirs, ours, ratio, error = value
+                verdict = "agree" if error <= 1e-9 else "DISAGREE"
+                print(f"      {label}: {theirs * 1e6:8.1f} µs/sample (kinacc {ours * 1e6:.2f}); "
+                      f"max |Δq, Δq̇, Δq̈| = {error:.1e} ({verdict}); kinacc is {ratio:.1f}× faster")
 
     import kinacc
 
-    source = Path(kinacc.__file__).resolve().parent
-    install = ("an editable install or the checkout itself: setuptools' editable finder adds "
-               "~1 ms per imported module; the README's `pip install .` makes a regular one"
-               if source.is_relative_to(ROOT) else "a regular install")
-    print(f"\n4. whole process (median of {args.rounds}, interleaved); kinacc from {source} "
-          f"({install})")
-    timed = whole_process(args.rounds)
-    for name, seconds in timed.items():
-        print(f"   {seconds * 1e3:7.1f} ms  {name}")
-    keys = list(timed)
-    print(f"   ratios: compare/imports = {timed[keys[0]] / timed[keys[1]]:.2f} (target ≤ 1.5); "
-          f"help/click = {timed[keys[2]] / timed[keys[3]]:.2f} (target ≤ 1.5)")
+    if 4 in args.sections:
+        source = Path(kinacc.__file__).resolve().parent
+        install = ("an editable install or the checkout itself: setuptools' editable finder adds "
+                   "~1 ms per imported module; the README's `pip install .` makes a regular one"
+                   if source.is_relative_to(ROOT) else "a regular install")
+        print(f"\n4. whole process (median of {args.rounds}, interleaved); kinacc from {source} "
+              f"({install})")
+        timed = whole_process(args.rounds)
+        for name, seconds in timed.items():
+            print(f"   {seconds * 1e3:7.1f} ms  {name}")
+        keys = list(timed)
+        print(f"   ratios: compare/imports = {timed[keys[0]] / timed[keys[1]]:.2f} (target ≤ 1.5); "
+              f"help/click = {timed[keys[2]] / timed[keys[3]]:.2f} (target ≤ 1.5)")
 
     if args.memory:
         rss, seconds = peak_memory(1_000_000)
