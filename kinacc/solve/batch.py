@@ -80,9 +80,7 @@ def batchable(problem: Problem) -> bool:
 
 def take(prescribed: Prescribed, index) -> Prescribed:
     """The rows ``index`` (a slice or an index array) of ``prescribed``."""
-    return Prescribed(prescribed.t[index], None if prescribed.pose is None else prescribed.pose[index],
-                      prescribed.V[index], prescribed.A[index], prescribed.q[index],
-                      prescribed.qd[index], prescribed.qdd[index])
+    return prescribed.rows(index)
 
 
 # --- the error and the Jacobian of every sample ---------------------------------------------------

@@ -130,10 +130,7 @@ def _repeat(prescribed: Prescribed, count: int) -> Prescribed:
 
 
 def _take(prescribed: Prescribed, index) -> Prescribed:
-    pick = lambda a: None if a is None else a[index]
-    return Prescribed(pick(prescribed.t), pick(prescribed.pose), pick(prescribed.V),
-                      pick(prescribed.A), pick(prescribed.q), pick(prescribed.qd),
-                      pick(prescribed.qdd))
+    return prescribed.rows(index)
 
 
 def select(problem: Problem, solutions: Solutions, branch: Branch) -> Solution:

@@ -54,9 +54,13 @@ class Prescribed:
     qdd: np.ndarray
 
     def row(self, i: int) -> "Prescribed":
-        pick = slice(i, i + 1)
-        return Prescribed(self.t[pick], None if self.pose is None else self.pose[pick],
-                          self.V[pick], self.A[pick], self.q[pick], self.qd[pick], self.qdd[pick])
+        return self.rows(slice(i, i + 1))
+
+    def rows(self, index) -> Prescribed:
+        """The rows ``index`` (a slice or an index array)."""
+        return Prescribed(self.t[index], None if self.pose is None else self.pose[index],
+                          self.V[index], self.A[index], self.q[index], self.qd[index],
+                          self.qdd[index])
 
 
 def prescribe(problem: Problem, motion: Motion, t) -> Prescribed:
