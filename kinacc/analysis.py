@@ -2,7 +2,8 @@
 
 :func:`analyse` is the library's entry point; the CLI and the report only call it and read its
 :class:`Result`. The position stage is an array operation for wrist-partitioned arms (closed form at every
-sample, the branch matched sample to sample) and a per-sample Newton continuation otherwise;
+sample, the branch matched sample to sample) and a batched Newton continuation otherwise
+(:mod:`kinacc.solve.batch`: all samples at once, the per-sample path where a sample needs it);
 the velocity, acceleration and Adams-style stages are array operations over the reported
 samples, in batches of :data:`CHUNK` samples so that memory stays bounded on long grids.
 
@@ -28,15 +29,13 @@ from .geometry.adams import adams_style, perpendicular_difference
 from .geometry.screw import lie_product
 from .model.linkage import Linkage
 from .model.motion import Branch, Motion, TimeGrid
+from .solve.batch import continue_to, follow
 from .solve.equations import Problem, RateSystem
 from .solve.kinematics import screws_at
 from .solve.position import (
-    advance,
     check_reference_closure,
     closure_residual,
-    follow,
     prescribe,
-    rates_at,
     solve_start,
 )
 from .solve.tolerances import DEFAULT, Tolerances
@@ -401,16 +400,18 @@ def positions(problem: Problem, motion: Motion, at=None, intervals: int | None =
                            chunk or CHUNK)
     if tracked is not None:
         return tracked
-    Q = _follow_in_chunks(problem, motion, times, branch, tol, chunk or CHUNK, progress)
+    # the batched continuation's last bits depend on where its pieces start (its predictors
+    # do), so its pieces are always CHUNK long: a smaller ``chunk`` changes only the rates'
+    Q = _follow_in_chunks(problem, motion, times, branch, tol, CHUNK, progress)
     if at is None:
         return times, Q, ()
     return at, _continue_to(problem, motion, times, Q, at, tol), ()
 
 
 def _follow_in_chunks(problem, motion, times, branch, tol, chunk, progress=None):
-    """:func:`~kinacc.solve.position.follow` along ``times``, the motion evaluated ``chunk`` instants
-    at a time; each piece starts from the last solution of the one before (the same
-    computation as one piece: ``follow`` restarts from that solution and its rates)."""
+    """:func:`kinacc.solve.batch.follow` along ``times``, the motion evaluated ``chunk`` instants
+    at a time; each piece starts from the last solution of the one before (and its rates,
+    recomputed: the per-sample path's computation is the same as in one piece)."""
     Q = np.empty((len(times), len(problem.linkage.pairs)))
     q = None
     total = max(len(times) - 1, 1)
@@ -460,18 +461,9 @@ def concatenate(results) -> Result:
 
 
 def _continue_to(problem, motion, grid_t, Q, at, tol):
-    """Solutions at instants ``at``, each continued from the grid sample at or before it."""
-    out = np.empty((len(at), Q.shape[1]))
-    for j, t in enumerate(at):
-        k = max(int(np.searchsorted(grid_t, t, side="right")) - 1, 0)
-        if abs(grid_t[k] - t) <= 1e-14 * max(1.0, abs(t)):
-            out[j] = Q[k]
-            continue
-        here = prescribe(problem, motion, [grid_t[k]])
-        qd = rates_at(problem, Q[k], here)
-        out[j], _ = advance(problem, motion, Q[k], qd, float(grid_t[k]),
-                            prescribe(problem, motion, [t]), tol)
-    return out
+    """Solutions at instants ``at``, each continued from the grid sample at or before it
+    (:func:`kinacc.solve.batch.continue_to`: all at once, as the per-sample step would)."""
+    return continue_to(problem, motion, grid_t, Q, at, tol)
 
 
 def rates(problem: Problem, motion: Motion, t, Q, tol: Tolerances = DEFAULT) -> Result:

@@ -9,6 +9,10 @@ in the weighted least-squares sense for the unknown pairs. Along the motion the 
 previous sample, advanced by its velocity, starts the next; a step that does not converge or
 moves further than ``Tolerances.max_step`` from that prediction is halved (sub-stepping), so
 the branch chosen at the start is the one followed.
+
+:func:`follow` and :func:`advance` are this continuation one sample at a time: the reference
+that :mod:`kinacc.solve.batch` (every sample at once) reproduces, and its fallback wherever a
+sample needs the sub-stepping or fails — the errors raised come from here.
 """
 
 from __future__ import annotations
@@ -50,9 +54,13 @@ class Prescribed:
     qdd: np.ndarray
 
     def row(self, i: int) -> "Prescribed":
-        pick = slice(i, i + 1)
-        return Prescribed(self.t[pick], None if self.pose is None else self.pose[pick],
-                          self.V[pick], self.A[pick], self.q[pick], self.qd[pick], self.qdd[pick])
+        return self.rows(slice(i, i + 1))
+
+    def rows(self, index) -> Prescribed:
+        """The rows ``index`` (a slice or an index array)."""
+        return Prescribed(self.t[index], None if self.pose is None else self.pose[index],
+                          self.V[index], self.A[index], self.q[index], self.qd[index],
+                          self.qdd[index])
 
 
 def prescribe(problem: Problem, motion: Motion, t) -> Prescribed:
