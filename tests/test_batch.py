@@ -52,7 +52,8 @@ NEWTON = newton_linkages()
 
 def test_the_newton_linkages_are_the_expected_ones():
     assert [p.stem for p in NEWTON] == ["bennett", "offset-wrist-6r", "planar-four-bar",
-                                        "six-bar", "slider-crank", "spherical-four-bar"]
+                                        "redundant-7r", "six-bar", "slider-crank",
+                                        "spherical-four-bar"]
 
 
 def reference(linkage, motion, intervals):
