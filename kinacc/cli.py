@@ -19,6 +19,7 @@ EPILOG_SOLVE = """\b
 Examples:
   kinacc solve fanuc --at 3.6
   kinacc solve fanuc --at 3.6 --points O3,O6 --scale 1e-3
+  kinacc solve four-bar --at 0.35 --links
   kinacc solve linkages/fanuc-200ib.yaml --format csv > fanuc.csv
   kinacc solve four-bar --at 0 --at 0.35 --format json
   kinacc solve four-bar --plot four-bar.pdf --angle-unit deg
@@ -171,14 +172,18 @@ def main():
               help="Also report the acceleration of points: O3 is the origin of link 3's frame, "
                    "O6+[0,0,80] a point of link 6 in its frame's coordinates, TCP the tool "
                    "frame's origin; comma-separated, repeatable. Table and JSON.")
+@click.option("--links", is_flag=True,
+              help="Also report every link's absolute angular velocity ω and acceleration α "
+                   "(ground frame) and its frame origin's velocity and acceleration. Table and "
+                   "JSON.")
 def solve(linkage, at, fmt, intervals, output, branch, allow_switch, plot, angle_unit, scale,
-          quiet, points):
+          quiet, points, links):
     """Full analysis of a linkage + motion file: pair positions, velocities, accelerations."""
     with errors_to_status():
         from .report import run
 
         run.solve(_request(linkage, at, fmt, intervals, branch, plot, angle_unit, scale, quiet,
-                           points=tuple(points), allow_branch_switch=allow_switch,
+                           points=tuple(points), links=links, allow_branch_switch=allow_switch,
                            output=output))
 
 

@@ -35,13 +35,17 @@ def _header(linkage) -> dict:
             "units": {"length": linkage.length_unit, "angle": "rad", "time": "s"}}
 
 
-def _samples(result: Result, points=()):
+def _samples(result: Result, points=(), links=False):
     """The JSON ``samples`` entries of ``result``, one dict at a time.
 
     ``points`` (:class:`kinacc.derive.points.PointSpec`, from ``solve --points``) add a ``points``
     list to each sample: name, link, and position, velocity, acceleration in the ground frame.
+    ``links`` (``solve --links``) adds a ``links`` list: per link its absolute
+    ``angular_velocity``, ``angular_acceleration`` and its frame origin's ``origin``
+    position, velocity and acceleration (:mod:`kinacc.derive.links`).
     """
     motions = _point_motions(result, points)
+    states = _link_motions(result, links)
     # whole arrays to Python floats at once (tolist), then plain dict building
     q, qd, qdd = result.q.tolist(), result.qd.tolist(), result.qdd.tolist()
     axes, adams, difference = result.axes.tolist(), result.adams.tolist(), result.difference.tolist()
@@ -67,6 +71,14 @@ def _samples(result: Result, points=()):
                                  "velocity": m.velocity[k].tolist(),
                                  "acceleration": m.acceleration[k].tolist()}
                                 for m in motions]
+        if states:
+            sample["links"] = [{"name": m.link,
+                                "angular_velocity": m.angular_velocity[k].tolist(),
+                                "angular_acceleration": m.angular_acceleration[k].tolist(),
+                                "origin": {"position": m.origin.position[k].tolist(),
+                                           "velocity": m.origin.velocity[k].tolist(),
+                                           "acceleration": m.origin.acceleration[k].tolist()}}
+                               for m in states]
         yield sample
 
 
@@ -77,7 +89,7 @@ def _samples(result: Result, points=()):
 TEXT_BLOCK = 32
 
 
-def _sample_blocks(result: Result, points=()):
+def _sample_blocks(result: Result, points=(), links=False):
     """The JSON text of the samples of ``result``, as lists of at most :data:`TEXT_BLOCK`
     lines: line ``k`` is exactly ``json.dumps(sample_k)`` of the dicts :func:`_samples` yields.
 
@@ -86,8 +98,12 @@ def _sample_blocks(result: Result, points=()):
     samples are gathered into one array, column by column in the line's order, and turned into
     text by ``float.__repr__`` (what json's encoder writes for a float: the shortest text that
     reads back to the same double). Non-finite numbers (json writes ``NaN``/``Infinity``) and
-    non-float arrays are left to :func:`_samples` and ``json.dumps``.
+    non-float arrays are left to :func:`_samples` and ``json.dumps``, and so are the link
+    states of ``--links`` (a diagnostic, not a bulk format).
     """
+    if links:
+        yield _dumped_samples(result, points, links)
+        return
     motions = _point_motions(result, points)
     N, n = result.q.shape
     pieces = [result.t[:, None]]
@@ -151,10 +167,10 @@ def _line_parts(pairs, motions) -> list:
     return (line + "}").split(number)
 
 
-def _dumped_samples(result: Result, points=()) -> list:
+def _dumped_samples(result: Result, points=(), links=False) -> list:
     import json
 
-    return [json.dumps(sample) for sample in _samples(result, points)]
+    return [json.dumps(sample) for sample in _samples(result, points, links)]
 
 
 def _json_value(value) -> str:
@@ -174,17 +190,25 @@ def _point_motions(result, points):
     return point_motions(result, points)
 
 
+def _link_motions(result, links):
+    if not links:
+        return []
+    from ..derive.links import link_motions
+
+    return link_motions(result)
+
+
 def _switches(result: Result) -> list:
     return [switch.as_dict() for switch in result.branch_switches]
 
 
-def to_dict(result: Result, points=()) -> dict:
+def to_dict(result: Result, points=(), links=False) -> dict:
     """The JSON document as Python data."""
-    return {**_header(result.linkage), "samples": list(_samples(result, points)),
+    return {**_header(result.linkage), "samples": list(_samples(result, points, links)),
             "branch_switches": _switches(result)}
 
 
-def write_json(results, file, points=()) -> None:
+def write_json(results, file, points=(), links=False) -> None:
     """Write the JSON document of consecutive pieces ``results`` (an iterable of Result) to
     ``file``, sample by sample, one sample per line; it parses to :func:`to_dict` of the
     whole. The first piece is computed before anything is written.
@@ -196,7 +220,7 @@ def write_json(results, file, points=()) -> None:
                + _json_value(linkage.length_unit) + ', "angle": "rad", "time": "s"}, "samples": [')
     separator = "\n"
     for result in _chain(first, results):
-        for lines in _sample_blocks(result, points):
+        for lines in _sample_blocks(result, points, links):
             if lines:
                 file.write(separator + ",\n".join(lines))
                 separator = ",\n"
@@ -231,9 +255,9 @@ def _chain(first, rest):
     yield from rest
 
 
-def to_json(result: Result, points=()) -> str:
+def to_json(result: Result, points=(), links=False) -> str:
     buffer = io.StringIO()
-    write_json([result], buffer, points)
+    write_json([result], buffer, points, links)
     return buffer.getvalue()
 
 

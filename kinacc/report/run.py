@@ -32,6 +32,7 @@ class Request:
     display: Display = field(default_factory=Display)
     quiet: bool = False
     points: tuple = ()
+    links: bool = False
     output: str | None = None
 
 
@@ -110,7 +111,7 @@ def _warn_switches(result) -> None:
         print(f"kinacc: warning: at t ≈ {switch.t:.6g} s: {switch.message()}", file=sys.stderr)
 
 
-def _emit(request: Request, result, tables, points=()) -> None:
+def _emit(request: Request, result, tables, points=(), links=False) -> None:
     """Write ``result`` (a Result, or an iterator of pieces for JSON/CSV) to stdout, or
     atomically to ``--output``."""
     from . import export
@@ -118,7 +119,7 @@ def _emit(request: Request, result, tables, points=()) -> None:
     def write(handle):
         if request.fmt == "json":
             pieces = [result] if hasattr(result, "t") else result
-            export.write_json(pieces, handle, points)
+            export.write_json(pieces, handle, points, links)
         elif request.fmt == "csv":
             pieces = [result] if hasattr(result, "t") else result
             export.write_csv(pieces, handle)
@@ -166,6 +167,9 @@ def solve(request: Request) -> None:
     """``kinacc solve``: pair positions, velocities, accelerations, and ``--points``."""
     linkage, motion = _prepare(request)
     specs = ()
+    if request.links and request.fmt == "csv":
+        raise InputError("--links is not part of the CSV contract (one row per sample and pair); "
+                         "use --format json or table")
     if request.points:
         if request.fmt == "csv":
             raise InputError("--points is not part of the CSV contract (one row per sample and "
@@ -184,6 +188,6 @@ def solve(request: Request) -> None:
     def tables():
         from .table import solve_tables
 
-        return solve_tables(result, request.display, motion, specs)
+        return solve_tables(result, request.display, motion, specs, request.links)
 
-    _emit(request, result, tables, specs)
+    _emit(request, result, tables, specs, request.links)

@@ -20,6 +20,8 @@ EXPLANATION = ("|α#| = √(α² + |E|²): Adams differentiates ω s in the grou
 SUMMARY_NOTE = (f"samples > {verdict.DIFFERENCE_SHARE:.0%}: share of the grid where |α#| − |α| > "
                 f"{verdict.DIFFERENCE_SHARE:.0%} of |α|.")
 POINTS_NOTE = "Point accelerations are convention-free: Adams-style post-processing gives these same values."
+LINKS_NOTE = ("Link states are convention-free: each link's ω and α = dω/dt in the ground frame, "
+              "as programs report bodies.")
 TABLE_WIDTH = 100
 
 
@@ -148,9 +150,11 @@ def _input_unit(pair, factor: float, length_unit: str) -> str:
     return f" {length_unit}" if factor == 1.0 else f" × {factor:.6g} {length_unit}"
 
 
-def solve_tables(result: Result, display: Display = Display(), motion=None, points=()):
+def solve_tables(result: Result, display: Display = Display(), motion=None, points=(),
+                 links=False):
     """Per reported instant: positions, velocities and accelerations of every pair, what they
-    satisfy (prescribed pose or inputs), and the named points' kinematics (``--points``)."""
+    satisfy (prescribed pose or inputs), the named points' kinematics (``--points``) and, with
+    ``links``, every link's absolute angular velocity and acceleration (``--links``)."""
     linkage = result.linkage
     angular = _pair_arrays(result)
     factor = np.where(angular, display.angle_factor, 1.0)                   # (n,)
@@ -173,6 +177,7 @@ def solve_tables(result: Result, display: Display = Display(), motion=None, poin
 
     driven = set(motion.inputs) if motion is not None else set()
     motions = _point_motions(result, points)
+    states = _link_motions(result) if links else []
     tables = []
     for k, t in enumerate(result.t):
         table = _table(f"{linkage.name} — t = {t:.6g} s")
@@ -195,7 +200,44 @@ def solve_tables(result: Result, display: Display = Display(), motion=None, poin
             tables.append(_note(*lines))
         if motions:
             tables += _points_table(result, motions, k)
+        if states:
+            tables += _links_table(result, states, display, k)
     return tables
+
+
+def _link_motions(result):
+    from ..derive.links import link_motions
+
+    return link_motions(result)
+
+
+def _links_table(result: Result, states, display: Display, k: int):
+    """Absolute angular velocity and acceleration of every moving link at sample k, and its
+    frame origin's velocity and acceleration (ground frame)."""
+    u = result.linkage.length_unit
+    f = display.angle_factor
+    a = display.angle_unit
+    table = _table(f"{result.linkage.name} — links at t = {result.t[k]:.6g} s (absolute, ground "
+                   "frame)")
+    table.add_column("link")
+    table.add_column("quantity")
+    for header in ("x", "y", "z", "magnitude"):
+        table.add_column(header, justify="right")
+    for state in states:
+        if state.link == result.linkage.fixed:
+            continue
+        rows = (("ω", f * state.angular_velocity, f"{a}/s"),
+                ("α", f * state.angular_acceleration, f"{a}/s²"),
+                ("origin velocity", state.origin.velocity, f"{u}/s"),
+                ("origin acceleration", state.origin.acceleration, f"{u}/s²"))
+        for i, (what, values, unit) in enumerate(rows):
+            v = values[k]
+            largest = float(np.max(np.abs(values), initial=0.0))
+            d = decimals_for(largest)
+            zero = 1e-12 * largest
+            table.add_row(_escape(state.link) if i == 0 else "", _escape(f"{what} [{unit}]"),
+                          *(number(x, d, zero) for x in v), number(float(np.linalg.norm(v)), d, zero))
+    return [table, _note(LINKS_NOTE)]
 
 
 def _point_motions(result, points):
