@@ -306,6 +306,40 @@ def reconcile(linkage, export, columns, unit, time_column, slack, fmt, intervals
             reconciliation.render(result, table, matches, slack)
 
 
+EPILOG_DRAW = """\b
+Examples:
+  kinacc draw fanuc --at 0 -o fanuc.png
+  kinacc draw four-bar --animate four-bar.gif
+  kinacc draw my-arm.yaml --at 1.5 --frames -o arm.svg
+"""
+
+
+@main.command(epilog=EPILOG_DRAW)
+@click.argument("linkage", metavar="NAME|FILE")
+@click.option("--at", "at", type=float, default=None, metavar="T",
+              help="The instant drawn (s); default: the start of the motion.")
+@click.option("--output", "-o", "output", metavar="PATH", default=None,
+              help="Write the drawing at --at to PATH (.png, .svg or .pdf).")
+@click.option("--animate", metavar="PATH.gif", default=None,
+              help="Write an animation over the whole motion to PATH.gif.")
+@click.option("--steps", type=click.IntRange(min=2, max=2000), default=60, show_default=True,
+              metavar="N", help="Frames of the animation, spread evenly over the motion.")
+@click.option("--frames", is_flag=True, help="Also draw every link frame's x/y/z axes.")
+@click.option("--branch", "branch", metavar="N|NAME",
+              help="Follow solution N (or the named one) of 'kinacc branches'.")
+def draw(linkage, at, output, animate, steps, frames, branch):
+    """A picture of the linkage: links as segments between the pair axes, pair axes as labelled
+    arrows, from forward kinematics of the solved configuration (a mistyped DH row or pair
+    point shows at once). With --animate, a GIF over the motion."""
+    with errors_to_status():
+        from .analysis import load
+        from .report.drawing import draw as draw_linkage
+
+        model, motion = load(linkage)
+        draw_linkage(model, motion, at=at, output=output, animate=animate, steps=steps,
+                     frames=frames, branch=parse_branch(branch))
+
+
 EPILOG_BRANCHES = """\b
 Examples:
   kinacc branches fanuc --at 0

@@ -20,8 +20,7 @@ EXPLANATION = ("|α#| = √(α² + |E|²): Adams differentiates ω s in the grou
 SUMMARY_NOTE = (f"samples > {verdict.DIFFERENCE_SHARE:.0%}: share of the grid where |α#| − |α| > "
                 f"{verdict.DIFFERENCE_SHARE:.0%} of |α|.")
 POINTS_NOTE = "Point accelerations are convention-free: Adams-style post-processing gives these same values."
-LINKS_NOTE = ("Link states are convention-free: each link's ω and α = dω/dt in the ground frame, "
-              "as programs report bodies.")
+LINKS_NOTE = "Link states are convention-free: ω and α = dω/dt of each link in the ground frame."
 TABLE_WIDTH = 100
 
 
