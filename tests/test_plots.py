@@ -61,30 +61,74 @@ def test_figures_of_every_example(tmp_path, example, suffix):
         [compare.name, parts.name, solve.name])         # no temporary files left behind
 
 
-def test_compare_figure_panels_carry_the_verdicts(fanuc):
-    """One panel per pair, titled with its verdict; axes labelled with units; the reported
-    instant marked on every panel."""
+def _badges(ax):
+    return [t for t in ax.texts if t.get_bbox_patch() is not None]
+
+
+def test_compare_figure_tells_which_pairs_differ_and_by_how_much(fanuc):
+    """An overview bar per pair (its largest gap over its peak |α#|, red if it differs), then
+    one panel per pair on one shared magnitude axis with |α| and |α#|, the verdict as a
+    coloured badge, the reported instant marked on every panel."""
+    from matplotlib.colors import to_hex
+
     from kinacc.analysis import analyse
+    from kinacc.derive import verdict
     from kinacc.report.display import Display
-    from kinacc.report.plot import compare_figure
+    from kinacc.report.plot import BADGE, compare_figure
 
     linkage, motion = fanuc
     history = analyse(linkage, motion, intervals=60)
     marks = analyse(linkage, motion, at=[3.6])
     figure = compare_figure(history, marks, Display())
-    axes = [ax for ax in figure.axes if ax.get_visible()]
+    summary = verdict.summarise(verdict.compare(history))
+    overview, *axes = [ax for ax in figure.get_axes() if ax.get_visible()]
+    row = {label.get_text(): label.get_position()[1] for label in overview.get_yticklabels()}
+    assert sorted(row, key=row.get, reverse=True) == [p.name for p in linkage.pairs]  # top down
+    # the coloured bars are the largest gaps (10⁻³ rad/s²), red where the pair differs
+    bars = {bar.get_y() + bar.get_height() / 2: bar for bar in overview.patches
+            if to_hex(bar.get_facecolor()) in (BADGE["differs"][0], BADGE["agrees"][0])}
+    for j, pair in enumerate(linkage.pairs):
+        bar = bars[row[pair.name]]
+        assert bar.get_width() == pytest.approx(summary.largest[j] * 1e3, rel=1e-12)
+        colour = BADGE["differs" if summary.reason[j] == verdict.DIFFERS else "agrees"][0]
+        assert to_hex(bar.get_facecolor()) == colour
     assert len(axes) == len(linkage.pairs)
-    titles = [ax.get_title(loc="left") for ax in axes]
-    assert titles[0] == "0-1: agrees: adjacent to the fixed link"
-    assert titles[5] == "5-6: agrees: link 6 does not rotate"
-    assert all(t.startswith(f"{p.name}: differs by > 1% at ") for t, p in zip(titles[1:5], linkage.pairs[1:5]))
-    assert {ax.get_ylabel() for ax in axes[::3]} == {"α, |α#| [10⁻³ rad/s²]"}
+    assert [ax.get_title(loc="left") for ax in axes] == [p.name for p in linkage.pairs]
+    badges = [_badges(ax)[0] for ax in axes]
+    assert badges[0].get_text() == "agrees: adjacent to the fixed link"
+    assert badges[5].get_text() == "agrees: link 6 does not rotate"
+    for badge, j in zip(badges[1:5], range(1, 5)):
+        assert badge.get_text().startswith(f"differs: up to {summary.largest[j] * 1e3:.3g}; > 1% at ")
+        assert to_hex(badge.get_bbox_patch().get_facecolor()) == BADGE["differs"][0]
+    assert to_hex(badges[0].get_bbox_patch().get_facecolor()) == BADGE["agrees"][0]
+    assert {ax.get_ylabel() for ax in axes[::3]} == {"|α|, |α#| [10⁻³ rad/s²]"}
+    assert len({ax.get_ylim() for ax in axes}) == 1 and axes[0].get_ylim()[0] == 0  # shared, ≥ 0
     assert all(ax.get_xlabel() == "t [s]" for ax in axes[3:])
     for ax in axes:   # the --at instant: a vertical line at t = 3.6
         assert any(len(line.get_xdata()) == 2 and np.allclose(line.get_xdata(), 3.6)
                    for line in ax.lines)
     legend = figure.legends[0]
-    assert legend.get_title().get_text() == "FANUC-200iB: relative joint acceleration α vs Adams-style |α#|"
+    assert legend.get_title().get_text().startswith("FANUC-200iB: where Adams-style |α#| departs")
+    assert [t.get_text() for t in legend.get_texts()] == [
+        "|α| relative", "|α#| Adams-style", "gap |α#| − |α|  (from E)", "largest gap",
+        "reported instants (--at)"]
+
+
+def test_planar_compare_figure_has_no_phantom_entries_and_no_empty_panel():
+    """The four-bar's crank O2 turns at constant speed (α = α# = 0): no panel, a note; every
+    other pair agrees, so the legend has no gap entries and every badge is green."""
+    from kinacc.analysis import analyse, load
+    from kinacc.report.plot import compare_figure
+
+    history = analyse(*load("planar-four-bar"), intervals=60)
+    figure = compare_figure(history)
+    overview, *axes = [ax for ax in figure.get_axes() if ax.get_visible()]
+    assert [ax.get_title(loc="left") for ax in axes] == ["A", "B", "O4"]
+    assert all(ax.lines for ax in axes)
+    assert all(_badges(ax)[0].get_text().startswith("agrees") for ax in axes)
+    assert [t.get_text() for t in figure.legends[0].get_texts()] == ["|α| relative",
+                                                                    "|α#| Adams-style"]
+    assert "Not drawn: O2 (input) — α = α# = 0 throughout." in figure.get_supxlabel()
 
 
 def test_matplotlib_is_not_imported_without_a_figure():

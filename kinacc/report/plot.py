@@ -30,7 +30,8 @@ COLOURS = {
     "magnitude": "#4d4d4d",    # |α|
     "e_x": "#2ca02c",          # E·x
     "e_y": "#9467bd",          # E·y
-    "e_norm": "#d62728",       # |E|
+    "e_norm": "#d62728",       # |E|, the largest gap
+    "gap": "#e8554e",          # the gap |α#| − |α|, filled from 0
     "mark": "#000000",         # --at instants
 }
 
@@ -72,22 +73,35 @@ def save(figure, path) -> None:
     atomic_write(path, lambda handle: figure.savefig(handle, format=fmt, dpi=DPI), binary=True)
 
 
-def _figure(n_panels: int, width: float = 4.3, height: float = 2.55):
-    """A Figure on the Agg canvas with a grid of panels (shared t axis)."""
+def _figure(n_panels: int, width: float = 4.3, height: float = 2.55, sharey: bool = False,
+            overview: int = 0):
+    """A Figure on the Agg canvas with a grid of panels (shared t axis; ``sharey``: one value
+    axis for all, so that panels compare by eye). ``overview``: the number of bars of an
+    overview panel spanning the top (returned as a fourth value, None without one)."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
     ncols = 1 if n_panels == 1 else (2 if n_panels in (2, 4) else 3)
     nrows = math.ceil(n_panels / ncols)
-    figure = Figure(figsize=(width * ncols + 0.6, height * nrows + 1.35), layout="constrained")
+    top = 0.42 + 0.24 * overview if overview else 0.0
+    figure = Figure(figsize=(width * max(ncols, 2) + 0.6, height * nrows + 1.35 + top),
+                    layout="constrained")
     FigureCanvasAgg(figure)
-    axes = figure.subplots(nrows, ncols, sharex=True, squeeze=False)
+    if overview:
+        upper, lower = figure.subfigures(2, 1, height_ratios=[top, height * nrows])
+        bars = upper.subplots()
+        axes = lower.subplots(nrows, ncols, sharex=True, sharey=sharey, squeeze=False)
+    else:
+        bars = None
+        axes = figure.subplots(nrows, ncols, sharex=True, sharey=sharey, squeeze=False)
     for ax in axes.ravel()[n_panels:]:
         ax.set_visible(False)
     for ax in axes.ravel()[:n_panels]:
         ax.grid(True, color="#dddddd", linewidth=0.6)
         ax.axhline(0.0, color="#999999", linewidth=0.6)
         ax.tick_params(labelsize=8)
+    if overview:
+        return figure, axes, ncols, bars
     return figure, axes, ncols
 
 
@@ -110,8 +124,14 @@ def _unit(display: Display, scale: float) -> str:
 
 
 def compare_figure(history, marks=None, display: Display = Display()):
-    """One panel per pair: relative α(t), Adams-style |α#|(t) and |α|(t), the gap between the
-    last two shaded (it is ``√(α² + |E|²) − |α|``), the ``--at`` instants marked.
+    """Which pairs differ and by how much, at a glance: one panel per pair on one shared
+    magnitude axis, ``|α|`` and Adams-style ``|α#|`` with the gap between them filled (it is
+    ``√(α² + |E|²) − |α|``), the verdict as a coloured badge, the largest gap marked and
+    labelled, the ``--at`` instants marked.
+
+    Pairs with nothing to compare get no panel but a line under the figure: prismatic pairs,
+    and pairs whose α and α# are zero throughout (a driven pair turning at constant speed);
+    other driven pairs are titled "(input)".
 
     Parameters
     ----------
@@ -126,49 +146,136 @@ def compare_figure(history, marks=None, display: Display = Display()):
     comparison = verdict.compare(history)
     summary = verdict.summarise(comparison)
     pairs = history.linkage.pairs
+    driven = set(getattr(history.motion, "inputs", {}) or {})
     f = display.angle_factor
     scale = display.acceleration_scale(f * comparison.adams)
-    figure, axes, ncols = _figure(len(pairs))
+    unit = _unit(display, scale)
+    shown, notes = _compared_pairs(history, comparison, driven)
+    figure, axes, ncols, overview = _figure(max(len(shown), 1), sharey=True,
+                                            overview=len(shown))
     t = history.t
     marked = verdict.compare(marks) if marks is not None else None
-    for j, (pair, ax) in enumerate(zip(pairs, axes.ravel())):
-        if not pair.is_angular:
-            _empty(ax, pair, "prismatic: no angular acceleration")
-            continue
-        alpha = f * comparison.relative[:, j] / scale
+    if overview is not None:
+        _overview(overview, [pairs[j] for j in shown], summary, shown,
+                  f * comparison.adams[:, shown] / scale, f * summary.largest[shown] / scale, unit)
+    top = f * max(float(np.max(comparison.adams[:, shown], initial=0.0)),
+                  float(np.max(np.abs(comparison.relative[:, shown]), initial=0.0))) / scale
+    any_gap = False
+    for j, ax in zip(shown, axes.ravel()):
+        pair = pairs[j]
+        magnitude = f * np.abs(comparison.relative[:, j]) / scale
         sharp = f * comparison.adams[:, j] / scale
-        ax.fill_between(t, np.abs(alpha), np.maximum(sharp, np.abs(alpha)), color=COLOURS["adams"],
-                        alpha=0.3, linewidth=0)
-        ax.plot(t, np.abs(alpha), color=COLOURS["magnitude"], linewidth=1.1, linestyle="--")
-        ax.plot(t, alpha, color=COLOURS["relative"], linewidth=1.5)
-        ax.plot(t, sharp, color=COLOURS["adams"], linewidth=1.5)
+        gap = np.where(comparison.significant[:, j], sharp - magnitude, 0.0).clip(min=0.0)
+        ax.fill_between(t, 0.0, gap, color=COLOURS["gap"], alpha=0.55, linewidth=0, zorder=2)
+        ax.plot(t, magnitude, color=COLOURS["relative"], linewidth=2.0, zorder=3)
+        ax.plot(t, sharp, color=COLOURS["adams"], linewidth=1.3, zorder=4)
         if np.isfinite(summary.at[j]):
+            any_gap = True
             k = int(np.argmin(np.abs(t - summary.at[j])))
-            ax.plot([t[k], t[k]], [abs(alpha[k]), sharp[k]], color=COLOURS["e_norm"],
-                    linewidth=2.2, solid_capstyle="butt", zorder=4)
+            ax.plot([t[k]], [gap[k]], marker="v", color=COLOURS["e_norm"], markersize=5,
+                    zorder=5)
         if marked is not None:
             _marks(ax, marked.t)
-            ax.plot(marked.t, f * marked.relative[:, j] / scale, "o", color=COLOURS["relative"],
-                    markersize=4.5, markeredgecolor="white", markeredgewidth=0.6, zorder=5)
+            ax.plot(marked.t, f * np.abs(marked.relative[:, j]) / scale, "o",
+                    color=COLOURS["relative"], markersize=4.5, markeredgecolor="white",
+                    markeredgewidth=0.6, zorder=7)
             ax.plot(marked.t, f * marked.adams[:, j] / scale, "s", color=COLOURS["adams"],
-                    markersize=4.5, markeredgecolor="white", markeredgewidth=0.6, zorder=5)
-        ax.set_title(_panel_title(pair, summary, j), fontsize=9.5, loc="left")
-    _label_axes(axes, len(pairs), ncols, f"α, |α#| [{_unit(display, scale)}]")
-    handles = [Line2D([], [], color=COLOURS["relative"], linewidth=1.5, label="relative α"),
-               Line2D([], [], color=COLOURS["adams"], linewidth=1.5, label="Adams-style |α#|"),
-               Line2D([], [], color=COLOURS["magnitude"], linewidth=1.1, linestyle="--", label="|α|"),
-               Patch(color=COLOURS["adams"], alpha=0.3, label="|α#| − |α|  (from E = Ω_parent × ω s)")]
-    handles.append(Line2D([], [], color=COLOURS["e_norm"], linewidth=2.2,
-                          label="largest |α#| − |α|"))
+                    markersize=4.5, markeredgecolor="white", markeredgewidth=0.6, zorder=7)
+        ax.set_title(pair.name + (" (input)" if j in driven else ""), fontsize=10.5,
+                     loc="left", weight="bold")
+        _badge(ax, pair, summary, j, f * summary.largest[j] / scale)
+    if top > 0:
+        axes.ravel()[0].set_ylim(0.0, 1.22 * top)   # shared: room for the badges
+    if not shown:
+        _empty(axes.ravel()[0], None, "no angular pair to compare")
+    _label_axes(axes, max(len(shown), 1), ncols, f"|α|, |α#| [{unit}]")
+    handles = [Line2D([], [], color=COLOURS["relative"], linewidth=2.0, label="|α| relative"),
+               Line2D([], [], color=COLOURS["adams"], linewidth=1.3, label="|α#| Adams-style")]
+    if any_gap:
+        handles += [Patch(color=COLOURS["gap"], alpha=0.55, label="gap |α#| − |α|  (from E)"),
+                    Line2D([], [], color=COLOURS["e_norm"], marker="v", markersize=5,
+                           linestyle="none", label="largest gap")]
     if marked is not None:
         handles.append(Line2D([], [], color=COLOURS["mark"], linewidth=0.7, linestyle=":",
                               marker="o", markersize=4, label="reported instants (--at)"))
-    _heading(figure, f"{history.linkage.name}: relative joint acceleration α vs Adams-style |α#|",
-             handles, ncols=len(handles) if ncols >= 3 else math.ceil(len(handles) / 2))
+    _heading(figure, f"{history.linkage.name}: where Adams-style |α#| departs from the "
+             "relative |α|", handles)
     from .table import EXPLANATION
 
-    _footnote(figure, EXPLANATION)
+    _footnote(figure, "\n".join([EXPLANATION] + notes))
     return figure
+
+
+def _compared_pairs(history, comparison, driven):
+    """The pairs that get a panel, and a note for the others (prismatic, or driven with α and
+    α# zero throughout)."""
+    shown, prismatic, still = [], [], []
+    largest = max(float(np.max(comparison.adams, initial=0.0)),
+                  float(np.max(np.abs(comparison.relative), initial=0.0)))
+    for j, pair in enumerate(history.linkage.pairs):
+        if not pair.is_angular:
+            prismatic.append(pair.name)
+            continue
+        peak = max(float(np.max(comparison.adams[:, j], initial=0.0)),
+                   float(np.max(np.abs(comparison.relative[:, j]), initial=0.0)))
+        if peak <= verdict.NOISE * largest:
+            still.append(pair.name + (" (input)" if j in driven else ""))
+            continue
+        shown.append(j)
+    notes = []
+    if still:
+        notes.append(f"Not drawn: {', '.join(still)} — α = α# = 0 throughout.")
+    if prismatic:
+        notes.append(f"Not drawn: {', '.join(prismatic)} — prismatic (no angular acceleration).")
+    return shown, notes
+
+
+def _overview(ax, pairs, summary, indices, adams, largest, unit: str) -> None:
+    """One bar per pair: its largest gap |α#| − |α| over the motion (red if it differs,
+    green if it agrees), over a grey bar of its peak |α#| for scale, the gap's value written
+    at its end."""
+    y = np.arange(len(pairs))[::-1]
+    peak = np.max(adams, axis=0, initial=0.0)
+    ax.barh(y, peak, height=0.7, color="#e6e6e6", zorder=1)
+    differs = np.array([summary.reason[j] == verdict.DIFFERS for j in indices])
+    colours = np.where(differs, BADGE["differs"][0], BADGE["agrees"][0])
+    ax.barh(y, largest, height=0.7, color=colours, zorder=2)
+    for yy, pair, gap, peak_j, bad in zip(y, pairs, largest, peak, differs):
+        text = (f"gap up to {gap:.3g}  ({gap / peak_j:.0%} of its peak |α#|)" if bad
+                and peak_j > 0 else "agrees: |α#| = |α|")
+        ax.text(max(gap, 0.0) + 0.01 * float(np.max(peak, initial=1.0)), yy, "  " + text,
+                va="center", fontsize=8, color=BADGE["differs" if bad else "agrees"][0],
+                weight="bold", zorder=3)
+    ax.set_yticks(y, [p.name for p in pairs], fontsize=9)
+    ax.set_xlim(0.0, 1.02 * float(np.max(peak, initial=1.0)))
+    ax.set_ylim(-0.6, len(pairs) - 0.4)
+    ax.tick_params(axis="x", labelsize=8)
+    ax.set_xlabel(f"largest |α#| − |α| over the motion (colour), peak |α#| (grey)  [{unit}]",
+                  fontsize=8.5)
+    ax.grid(True, axis="x", color="#dddddd", linewidth=0.6, zorder=0)
+    for side in ("top", "right"):
+        ax.spines[side].set_visible(False)
+
+
+#: Badge colours: the pair differs, or agrees (|α#| = |α| at every sample, for a named reason).
+BADGE = {"differs": ("#d62728", "white"), "agrees": ("#2ca02c", "white")}
+
+
+def _badge(ax, pair, summary, j, largest: float) -> None:
+    """The verdict in the panel's top right corner: red "differs" with by how much and how
+    often (``largest``: the largest gap in the panel's unit), green "agrees" with the
+    reason."""
+    code = summary.reason[j]
+    if code == verdict.DIFFERS:
+        text = (f"differs: up to {largest:.3g}; > {verdict.DIFFERENCE_SHARE:.0%} at "
+                f"{summary.share[j]:.0%} of t")
+        face, ink = BADGE["differs"]
+    else:
+        text = verdict.reason_text(code, pair)
+        face, ink = BADGE["agrees"]
+    ax.text(0.985, 0.955, text, transform=ax.transAxes, ha="right", va="top", fontsize=8,
+            color=ink, weight="bold", zorder=8,
+            bbox={"boxstyle": "round,pad=0.3", "facecolor": face, "edgecolor": "none"})
 
 
 def _heading(figure, title: str, handles, ncols=None) -> None:
@@ -196,7 +303,8 @@ def _panel_title(pair, summary, j) -> str:
 
 
 def _empty(ax, pair, text: str) -> None:
-    ax.set_title(pair.name, fontsize=9.5, loc="left")
+    if pair is not None:
+        ax.set_title(pair.name, fontsize=9.5, loc="left")
     ax.text(0.5, 0.5, text, transform=ax.transAxes, ha="center", va="center", fontsize=9,
             color="#555555")
     ax.set_yticks([])
@@ -214,13 +322,15 @@ def components_figure(history, marks=None, display: Display = Display()):
     pairs = history.linkage.pairs
     f = display.angle_factor
     scale = display.acceleration_scale(f * components)
-    figure, axes, ncols = _figure(len(pairs))
+    driven = set(getattr(history.motion, "inputs", {}) or {})
+    shown, notes = _compared_pairs(history, comparison, driven)
+    figure, axes, ncols = _figure(max(len(shown), 1))
+    if not shown:
+        _empty(axes.ravel()[0], None, "no angular pair to compare")
     t = history.t
     styles = (("e_x", 0, "-", 1.2), ("e_y", 1, "-", 1.2))
-    for j, (pair, ax) in enumerate(zip(pairs, axes.ravel())):
-        if not pair.is_angular:
-            _empty(ax, pair, "prismatic: α# = 0")
-            continue
+    for j, ax in zip(shown, axes.ravel()):
+        pair = pairs[j]
         c = f * components[:, j] / scale
         ax.plot(t, f * comparison.perpendicular[:, j] / scale, color=COLOURS["e_norm"],
                 linewidth=1.1, linestyle="--")
@@ -230,14 +340,15 @@ def components_figure(history, marks=None, display: Display = Display()):
         if marks is not None:
             _marks(ax, marks.t)
         ax.set_title(_panel_title(pair, summary, j), fontsize=9.5, loc="left")
-    _label_axes(axes, len(pairs), ncols, f"α# components [{_unit(display, scale)}]")
+    _label_axes(axes, max(len(shown), 1), ncols, f"α# components [{_unit(display, scale)}]")
     handles = [Line2D([], [], color=COLOURS["relative"], linewidth=1.6, label="axial α#·s  (= α)"),
                Line2D([], [], color=COLOURS["e_x"], linewidth=1.2, label="E·x"),
                Line2D([], [], color=COLOURS["e_y"], linewidth=1.2, label="E·y"),
                Line2D([], [], color=COLOURS["e_norm"], linewidth=1.1, linestyle="--", label="|E|  (⊥ axis)")]
     _heading(figure, f"{history.linkage.name}: α# = α s + E in each pair's axis frame", handles)
-    _footnote(figure, "Frame fixed in the parent link: z = pair axis s, x = the parent frame's x "
-              "(the DH common normal). E = Ω_parent × ω s has no z component.")
+    _footnote(figure, "\n".join(["Frame fixed in the parent link: z = pair axis s, x = the "
+                                 "parent frame's x (the DH common normal). E = Ω_parent × ω s "
+                                 "has no z component."] + notes))
     return figure
 
 
