@@ -122,7 +122,7 @@ def test_planar_compare_figure_has_no_phantom_entries_and_no_empty_panel():
 
     history = analyse(*load("planar-four-bar"), intervals=60)
     figure = compare_figure(history)
-    overview, *axes = [ax for ax in figure.get_axes() if ax.get_visible()]
+    _overview, *axes = [ax for ax in figure.get_axes() if ax.get_visible()]
     assert [ax.get_title(loc="left") for ax in axes] == ["A", "B", "O4"]
     assert all(ax.lines for ax in axes)
     assert all(_badges(ax)[0].get_text().startswith("agrees") for ax in axes)

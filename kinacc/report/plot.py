@@ -346,9 +346,9 @@ def components_figure(history, marks=None, display: Display = Display()):
                Line2D([], [], color=COLOURS["e_y"], linewidth=1.2, label="E·y"),
                Line2D([], [], color=COLOURS["e_norm"], linewidth=1.1, linestyle="--", label="|E|  (⊥ axis)")]
     _heading(figure, f"{history.linkage.name}: α# = α s + E in each pair's axis frame", handles)
-    _footnote(figure, "\n".join(["Frame fixed in the parent link: z = pair axis s, x = the "
-                                 "parent frame's x (the DH common normal). E = Ω_parent × ω s "
-                                 "has no z component."] + notes))
+    frame = ("Frame fixed in the parent link: z = pair axis s, x = the parent frame's x (the DH "
+             "common normal). E = Ω_parent × ω s has no z component.")
+    _footnote(figure, "\n".join([frame, *notes]))
     return figure
 
 
