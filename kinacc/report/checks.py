@@ -72,18 +72,15 @@ def summary(verification: Verification) -> str:
 
 
 def render(verification: Verification, file=None) -> None:
-    """Print the header, the table, the legend and a summary (at most 100 columns wide)."""
-    import shutil
+    """Print the header, the table, the legend and a summary
+    (:func:`kinacc.report.table.render`: no hard wrap and no trailing spaces in a pipe)."""
+    from rich.text import Text
 
-    from rich.console import Console
+    from .table import render as render_items
 
-    width = min(shutil.get_terminal_size((100, 24)).columns, 100)
-    console = Console(file=file, width=width, highlight=False)
-    for line in header(verification):
-        console.print(line, markup=False)
-    console.print(table(verification))
-    for line in legend(verification) + [summary(verification)]:
-        console.print(line, markup=False)
+    render_items([*(Text(line) for line in header(verification)), table(verification),
+                  *(Text(line) for line in legend(verification) + [summary(verification)])],
+                 file, spaced=False)
 
 
 def to_dict(verification: Verification) -> dict:

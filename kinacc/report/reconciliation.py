@@ -79,28 +79,22 @@ def relative_values(result: Result, export: Export) -> tuple:
 
 def render(result: Result, export: Export, matches, slack: float, file=None) -> None:
     """Header, the classification table, one sentence per column, the relative values."""
-    import shutil
-
-    from rich.console import Console
     from rich.markup import escape
     from rich.table import Table
+    from rich.text import Text
 
-    width = min(shutil.get_terminal_size((100, 24)).columns, 100)
-    console = Console(file=file, width=width, highlight=False)
-    for line in header(result, export, slack):
-        console.print(line, markup=False)
-    console.print(table(matches, export))
-    for match in matches:
-        console.print(advice(match), markup=False)
-    console.print()
+    from .table import render as render_items
+
     head, rows = relative_values(result, export)
-    console.print("relative joint accelerations α to use (d/dt in the parent link):", markup=False)
     values = Table()
     for name in head:
         values.add_column(escape(name), justify="right")
     for row in rows:
         values.add_row(f"{row[0]:.6g}", *(_num(x) for x in row[1:]))
-    console.print(values)
+    render_items([*(Text(line) for line in header(result, export, slack)), table(matches, export),
+                  *(Text(advice(match)) for match in matches), Text(""),
+                  Text("relative joint accelerations α to use (d/dt in the parent link):"),
+                  values], file, spaced=False)
 
 
 def _num(x: float) -> str:

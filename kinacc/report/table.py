@@ -274,23 +274,68 @@ def _broken_pipe():
     raise BrokenPipeError
 
 
-def render(tables, file=None) -> None:
-    """Print tables with rich to ``file`` (stdout by default), at most 100 columns wide."""
+#: Console width when output is neither a terminal nor sized by ``COLUMNS``: wide enough that
+#: nothing kinacc prints wraps (a pipe or a file gets each line whole).
+UNWRAPPED = 1000
+
+
+def table_width(file) -> int:
+    """Columns tables are laid out in: ``COLUMNS`` if set (a positive integer), else the
+    terminal's width when ``file`` is a terminal, else :data:`UNWRAPPED` (no hard wrap in a
+    pipe or a file)."""
+    import os
     import shutil
+
+    columns = os.environ.get("COLUMNS", "").strip()
+    if columns.isdigit() and int(columns) > 0:
+        return int(columns)
+    if _is_terminal(file):
+        return shutil.get_terminal_size((TABLE_WIDTH, 24)).columns
+    return UNWRAPPED
+
+
+def _is_terminal(file) -> bool:
+    try:
+        return bool(file.isatty())
+    except (AttributeError, ValueError):
+        return False
+
+
+def render(tables, file=None, spaced: bool = True) -> None:
+    """Print tables with rich to ``file`` (stdout by default), :func:`table_width` wide;
+    ``spaced``: a blank line after every item but a table or the last.
+
+    To a terminal rich writes directly (with its styles); anywhere else each item is laid out
+    as plain text and written with the trailing spaces of rich's padding removed, one item at
+    a time.
+    """
+    import io
+    import sys
 
     from rich.console import Console
     from rich.table import Table
 
-    width = min(shutil.get_terminal_size((TABLE_WIDTH, 24)).columns, TABLE_WIDTH)
-    console = Console(file=file, width=width, highlight=False)
+    file = sys.stdout if file is None else file
+    width = table_width(file)
+    terminal = _is_terminal(file)
+    console = Console(file=file if terminal else io.StringIO(), width=width, highlight=False,
+                      force_terminal=terminal or None)
     # a closed pipe (``kinacc solve … | head``) is the reader's choice, not a failure: rich
     # would exit 1; raise it for the CLI edge, which exits 0 as for JSON and CSV
     console.on_broken_pipe = _broken_pipe
     items = list(tables)
     for index, item in enumerate(items):
         console.print(item)
-        if not isinstance(item, Table) and index < len(items) - 1:
+        if spaced and not isinstance(item, Table) and index < len(items) - 1:
             console.print()
+        if not terminal:
+            text = console.file.getvalue()
+            console.file.seek(0)
+            console.file.truncate()
+            try:
+                file.write("\n".join(line.rstrip() for line in text.split("\n")))
+            except BrokenPipeError:
+                _broken_pipe()
 
 
 def branch_table(listing: dict):
