@@ -48,3 +48,34 @@ def split_unit(text: str):
 
 def unit_kind(unit: str) -> str:
     return "angle" if unit in ANGLE else "length"
+
+
+_CALL = re.compile(r"[A-Za-z_]\w*\s*\(")
+
+
+def outside_calls(source: str) -> str:
+    """``source`` without the arguments of its function calls: ``"90*sin(2*pi*t)"`` →
+    ``"90*sin()"``; plain parentheses stay (``"(2*pi)*t"``)."""
+    out, i = [], 0
+    while i < len(source):
+        match = _CALL.match(source, i)
+        if match and (i == 0 or not (source[i - 1].isalnum() or source[i - 1] == "_")):
+            out.append(match.group(0))
+            depth, i = 1, match.end()
+            while i < len(source) and depth:
+                depth += {"(": 1, ")": -1}.get(source[i], 0)
+                i += 1
+            out.append(")")
+            continue
+        out.append(source[i])
+        i += 1
+    return "".join(out)
+
+
+def looks_like_radians(source: str) -> bool:
+    """Whether an angle expression read in degrees was most likely written in radians: it
+    uses ``pi`` as a factor of the angle itself, outside any function's argument
+    (``2*pi*t``, ``pi/4 + t``), where degrees are written with 360 or 180. ``pi`` inside a
+    function's argument is a frequency (``90*sin(2*pi*t)`` is a 90° swing once a second)
+    and is not counted."""
+    return re.search(r"(?<![A-Za-z0-9_])pi(?![A-Za-z0-9_])", outside_calls(source)) is not None

@@ -60,7 +60,31 @@ def _prepare(request: Request):
             raise InputError("--output is the linkage file itself; give another file name",
                              file=request.output)
     linkage, motion = load(path)
+    warn_radian_inputs(linkage, motion)
     return linkage, motion
+
+
+def warn_radian_inputs(linkage, motion) -> None:
+    """One warning on stderr when a file with ``units: {angle: deg}`` drives an angle with
+    an expression written like radians (:func:`kinacc.input.units.looks_like_radians`): in
+    such a file ``2*pi*t`` is 6.28 deg/s, not one turn per second."""
+    import math
+
+    from ..input.units import looks_like_radians
+
+    suspects = [(linkage.pairs[i].name, scaled.expression.source)
+                for i, scaled in sorted(motion.inputs.items())
+                if linkage.pairs[i].is_angular and scaled.factor == math.pi / 180.0
+                and looks_like_radians(scaled.expression.source)]
+    if not suspects:
+        return
+    line = motion.lines.get("motion.inputs")
+    where = f"{linkage.source}:{line}" if line else linkage.source
+    shown = ", ".join(f"{name}: {source}" for name, source in suspects)
+    first = suspects[0][1]
+    print(f"kinacc: warning: {where}: angles in this file are in deg, but input {shown} uses pi "
+          f"as radians do ({first} is read in deg); write '{first} rad' if radians are meant, "
+          f"or the angle in deg (360*t is one turn a second)", file=sys.stderr)
 
 
 def _located(function, path):

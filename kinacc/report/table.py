@@ -38,6 +38,39 @@ def _table(title: str):
                  show_edge=False, pad_edge=False, collapse_padding=True)
 
 
+def _headed(table, lines):
+    """``table`` with ``lines`` between its title and its header (the driven inputs), printed
+    at the console's width (a rich title would wrap at the table's)."""
+    if not lines:
+        return table
+    from rich.console import Group
+    from rich.text import Text
+
+    title, table.title = table.title, None
+    return Group(Text.from_markup(title), _note(*lines), table)
+
+
+def input_lines(result: Result, motion, k: int | None = None) -> list:
+    """The driven inputs as the file writes them, each with its unit: ``inputs: O2 = 360*t deg``
+    and, at sample ``k``, its value and rate there in that unit (``= 126 deg, 360 deg/s``), so
+    that a deg file's ``10*t`` is seen to be 10 deg/s, not 10 rad/s."""
+    if motion is None or not motion.inputs:
+        return []
+    u = result.linkage.length_unit
+    parts = []
+    for i in sorted(motion.inputs):
+        pair, scaled = result.linkage.pairs[i], motion.inputs[i]
+        unit = _input_unit(pair, scaled.factor, u)
+        text = f"{pair.name} = {scaled.expression.source}{unit}"
+        if k is not None and unit.strip() in ("rad", "deg", u):
+            value, rate = result.q[k, i] / scaled.factor, result.qd[k, i] / scaled.factor
+            if abs(rate) <= 1e-12 * max(abs(value), 1.0):
+                rate = 0.0      # the rounding of a derivative that is zero (45*sin(pi*t) at 0.5)
+            text += f" (= {value:.6g}{unit}, {rate:.6g}{unit}/s)"
+        parts.append(text)
+    return ["inputs: " + "; ".join(parts)]
+
+
 def _note(*lines: str):
     """Lines printed under a table at the full width (a caption would wrap at the table's)."""
     from rich.text import Text
@@ -80,7 +113,7 @@ def compare_tables(result: Result, display: Display = Display()):
                           number(ax, decimals, zero), number(e, decimals, zero),
                           percent(comparison.relative_difference[k, j]),
                           reason if code != verdict.DIFFERS else "[bold]differs[/bold]")
-        tables += [table, _note(EXPLANATION)]
+        tables += [_headed(table, input_lines(result, result.motion, k)), _note(EXPLANATION)]
     return tables
 
 
@@ -114,11 +147,12 @@ def summary_tables(result: Result, display: Display = Display()):
         table.add_row(pair.name, number(largest[j], decimals, 0.0),
                       "—" if not np.isfinite(at) else f"{at:.6g}",
                       percent(summary.share[j]), reason)
-    return [table, _note(EXPLANATION, SUMMARY_NOTE)]
+    return [_headed(table, input_lines(result, result.motion)), _note(EXPLANATION, SUMMARY_NOTE)]
 
 
 def _pose_lines(result: Result, motion, k: int) -> list:
-    """What the solution satisfies at sample k: the prescribed pose or the driven pairs."""
+    """What the solution satisfies at sample k: the prescribed pose (the driven inputs are in
+    the table's header, :func:`input_lines`), and the closure residual."""
     if motion is None:
         return []
     lines = []
@@ -130,11 +164,6 @@ def _pose_lines(result: Result, motion, k: int) -> list:
         rows = ", ".join("[" + ", ".join(f"{x:.6g}" for x in row) + "]" for row in R)
         lines.append(f"end-effector pose prescribed: origin ({origin}) {u}")
         lines.append(f"  orientation R = [{rows}]")
-    if motion.inputs:
-        driven = ", ".join(f"{result.linkage.pairs[i].name} = {motion.inputs[i].expression.source}"
-                           f"{_input_unit(result.linkage.pairs[i], motion.inputs[i].factor, u)}"
-                           for i in sorted(motion.inputs))
-        lines.append(f"inputs: {driven}")
     lines.append(f"closure residual {result.residual[k]:.1e}, cond(J) = {result.condition[k]:.3g}")
     return lines
 
@@ -193,7 +222,7 @@ def solve_tables(result: Result, display: Display = Display(), motion=None, poin
                 text = number(values[k, j], decimals[name, kind])
                 cells.append(f"{text} {unit(kind, order)}" if mixed else text)
             table.add_row(pair.name, pair.kind + (" input" if j in driven else ""), *cells)
-        tables.append(table)
+        tables.append(_headed(table, input_lines(result, motion, k)))
         lines = _pose_lines(result, motion, k)
         if lines:
             tables.append(_note(*lines))
@@ -312,7 +341,7 @@ def render(tables, file=None, spaced: bool = True) -> None:
     import io
     import sys
 
-    from rich.console import Console
+    from rich.console import Console, Group
     from rich.table import Table
 
     file = sys.stdout if file is None else file
@@ -326,7 +355,7 @@ def render(tables, file=None, spaced: bool = True) -> None:
     items = list(tables)
     for index, item in enumerate(items):
         console.print(item)
-        if spaced and not isinstance(item, Table) and index < len(items) - 1:
+        if spaced and not isinstance(item, (Table, Group)) and index < len(items) - 1:
             console.print()
         if not terminal:
             text = console.file.getvalue()
