@@ -43,11 +43,29 @@ Examples:
 """
 
 
+def output_option(command):
+    """``--output/-o PATH`` (``solve``, ``compare``, ``reconcile``)."""
+    return click.option("--output", "-o", "output", metavar="PATH", default=None,
+                        help="Write the table, JSON or CSV to PATH instead of stdout; the file "
+                             "is replaced only when complete.")(command)
+
+
+def branch_option(command):
+    """``--branch N|NAME`` (``solve``, ``compare``, ``check``, ``reconcile``)."""
+    return click.option("--branch", "branch", metavar="N|NAME",
+                        help="Follow solution N (or the named one, e.g. front/up/no-flip) "
+                             "of 'kinacc branches' instead of the file's branch.")(command)
+
+
+def quiet_option(command):
+    """``--quiet/-q`` (``solve``, ``compare``, ``reconcile``)."""
+    return click.option("--quiet", "-q", is_flag=True,
+                        help="No progress bar on stderr (for scripts).")(command)
+
+
 def analysis_options(command):
     """The options shared by ``solve`` and ``compare`` (``cli.md``)."""
-    command = click.option("--output", "-o", "output", metavar="PATH", default=None,
-                           help="Write the table, JSON or CSV to PATH instead of stdout; the file "
-                                "is replaced only when complete.")(command)
+    command = output_option(command)
     command = click.option("--intervals", type=click.IntRange(min=1), metavar="N",
                            help="Override the number of time intervals of the motion's grid "
                                 "(the branch is followed along it).")(command)
@@ -60,9 +78,7 @@ def analysis_options(command):
                            help="Where the motion passes through a singular configuration "
                                 "from the branch to another, continue on the other and say so "
                                 "(stderr; 'branch_switches' in JSON) instead of stopping.")(command)
-    command = click.option("--branch", "branch", metavar="N|NAME",
-                           help="Follow solution N (or the named one, e.g. front/up/no-flip) "
-                                "of 'kinacc branches' instead of the file's branch.")(command)
+    command = branch_option(command)
     command = click.argument("linkage", metavar="NAME|FILE")(command)
     return command
 
@@ -100,8 +116,7 @@ class ScaleType(click.ParamType):
 
 def report_options(command):
     """Display and output options of ``solve`` and ``compare`` (figures, units, progress)."""
-    command = click.option("--quiet", "-q", is_flag=True,
-                           help="No progress bar on stderr (for scripts).")(command)
+    command = quiet_option(command)
     command = click.option("--scale", type=ScaleType(), default="auto", show_default=True,
                            metavar="auto|1|1e-3|…",
                            help="Show accelerations in multiples of this power of ten, e.g. 1e-3 "
@@ -213,6 +228,7 @@ Examples:
   kinacc check fanuc
   kinacc check my-arm.yaml --samples 360
   kinacc check four-bar --format json
+  kinacc check four-bar --branch 1
 """
 
 
@@ -225,7 +241,8 @@ Examples:
               show_default=True, help="table for people; json for programs.")
 @click.option("--intervals", type=click.IntRange(min=1), metavar="N",
               help="Override the number of time intervals of the motion's grid.")
-def check(linkage, samples, fmt, intervals):
+@branch_option
+def check(linkage, samples, fmt, intervals, branch):
     """Run the analysis and double-check it by independent routes: residuals, finite
     differences of positions and rates, rotation matrices instead of screws, and the identities
     of the Adams-style acceleration. Exit status 1 if any check fails."""
@@ -236,7 +253,7 @@ def check(linkage, samples, fmt, intervals):
         from .verify.check import DEFAULT_SAMPLES, verify
 
         verification = verify(*load(linkage), intervals=intervals,
-                              samples=samples or DEFAULT_SAMPLES)
+                              samples=samples or DEFAULT_SAMPLES, branch=parse_branch(branch))
         if fmt == "json":
             sys.stdout.write(checks.to_json(verification))
         else:
@@ -251,7 +268,8 @@ EPILOG_RECONCILE = """\b
 Examples:
   kinacc reconcile four-bar four_bar.csv
   kinacc reconcile fanuc adams.csv --unit deg --column 1-2=JOINT_2 --column 2-3=JOINT_3
-  kinacc reconcile fanuc adams.csv --time TIME --format csv > relative.csv
+  kinacc reconcile fanuc adams.csv --time TIME --format csv -o relative.csv
+  kinacc reconcile four-bar export.csv --branch 1 -q
 """
 
 
@@ -283,27 +301,26 @@ def _column_option(ctx, param, values):
               show_default=True, help="table for people; csv writes the relative values.")
 @click.option("--intervals", type=click.IntRange(min=1), metavar="N",
               help="Override the number of time intervals of the motion's grid.")
-def reconcile(linkage, export, columns, unit, time_column, slack, fmt, intervals):
-    """Say what each column of a CSV of joint angular accelerations exported from a multibody
-    program (Adams, SolidWorks Motion) is — the relative α, −α, |α| or the Adams-style |α#| —
-    and print the relative values at the same instants."""
+@output_option
+@branch_option
+@quiet_option
+def reconcile(linkage, export, columns, unit, time_column, slack, fmt, intervals, output, branch,
+              quiet):
+    """Say what each column of a CSV of joint angular accelerations (or velocities) exported
+    from a multibody program (Adams, SolidWorks Motion) is — the relative α, −α, |α| or the
+    Adams-style |α#| — and print the relative values at the same instants. Columns that name
+    no pair are skipped with a note. Exit status 1 if a compared column matches nothing or a
+    pair's exported velocity and acceleration contradict each other."""
     with errors_to_status():
         check_intervals(intervals)
-        from .analysis import analyse, load
-        from .report import reconciliation
-        from .verify.reconcile import DEFAULT_SLACK, check_times, read_export
-        from .verify.reconcile import reconcile as classify
+        from .report.reconciliation import run
+        from .verify.reconcile import DEFAULT_SLACK
 
-        model, motion = load(linkage)
-        table = read_export(export, model, columns, unit, time_column)
-        check_times(table, motion.grid)
-        result = analyse(model, motion, at=table.t, intervals=intervals)
-        slack = DEFAULT_SLACK if slack is None else slack
-        matches = classify(result, table, slack)
-        if fmt == "csv":
-            sys.stdout.write(reconciliation.to_csv(result, table))
-        else:
-            reconciliation.render(result, table, matches, slack)
+        status = run(linkage, export, columns, unit, time_column,
+                     DEFAULT_SLACK if slack is None else slack, fmt, intervals, output,
+                     parse_branch(branch), quiet)
+        if status:
+            raise SystemExit(status)
 
 
 EPILOG_DRAW = """\b

@@ -118,7 +118,10 @@ def test_cli_csv_prints_the_relative_values(four_bar):
     for header, pair in MIXED_MAP.items():
         args += ["--column", f"{pair}={header}"]
     result = CliRunner().invoke(main, args)
-    assert result.exit_code == 0, result.output
+    # J12_drift (0.1 % off) matches nothing: exit 1, said on stderr, the CSV still written
+    assert result.exit_code == 1, result.output
+    assert result.stderr == ("kinacc: reconcile: J12_drift matches none of kinacc's quantities "
+                             "to the digits printed\n")
     rows = list(csv.reader(io.StringIO(result.stdout)))
     assert rows[0] == ["Time", "1-2 [deg/s^2]", "2-3 [deg/s^2]", "4-1 [deg/s^2]"]
     t = np.array([float(r[0]) for r in rows[1:]])
@@ -184,8 +187,8 @@ GOOD = "t,1-2,2-3\n0.1,1.5,2.5\n0.2,1.6,2.6\n"
     ("t,1-2,2-3\n0.1,1.5,nan\n", [], [".csv:2:", "column 3 '2-3': 'nan' is not a number"]),
     ("t,1-2,2-3\n0.1,1.5,2.5\n0.2,1.6\n", [], [".csv:3:", "this line has 2 cells, the header has 3"]),
     ("t,1-2,2-3\n0.1,1.5,2.5,7\n", [], [".csv:2:", "this line has 4 cells, the header has 3"]),
-    ("t,1-2,JOINT_9\n0.1,1.5,2.5\n", [], [".csv:1:", "column 3 'JOINT_9' is not a pair of "
-                                          "spherical four-bar", "--column PAIR=JOINT_9"]),
+    ("t,JOINT_9\n0.1,1.5\n", [], [".csv:1:", "no column to compare", "'JOINT_9'",
+                                 "--column PAIR=HEADER"]),
     ("t,1-2,1-2\n0.1,1.5,2.5\n", [], [".csv:1:", "column 3 '1-2' repeats column 2"]),
     ("x,1-2\n0.1,1.5\n", [], [".csv:1:", "no time column", "--time NAME"]),
     ("t,1-2,2-3\n0.1,1.5,2.5\n1.5,1.6,2.6\n", [], [".csv:3:", "column 't': t = 1.5 s is outside "

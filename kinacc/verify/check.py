@@ -153,7 +153,8 @@ class Verification:
 
 # --------------------------------------------------------------------------- entry point
 def verify(linkage: Linkage, motion: Motion, intervals: int | None = None,
-           samples: int = DEFAULT_SAMPLES, tol: Tolerances = DEFAULT) -> Verification:
+           samples: int = DEFAULT_SAMPLES, tol: Tolerances = DEFAULT,
+           branch=None) -> Verification:
     """Run the analysis and check it by the independent routes of the module docstring.
 
     Parameters
@@ -164,6 +165,8 @@ def verify(linkage: Linkage, motion: Motion, intervals: int | None = None,
         Overrides the motion's number of grid intervals.
     samples : int
         Largest number of grid instants the finite differences are taken around.
+    branch : Branch, optional
+        Overrides the file's branch (``--branch``).
 
     Returns
     -------
@@ -172,14 +175,14 @@ def verify(linkage: Linkage, motion: Motion, intervals: int | None = None,
         the reason (an analysis that cannot be done has failed its check).
     """
     try:
-        result = analyse(linkage, motion, intervals=intervals, tol=tol)
+        result = analyse(linkage, motion, intervals=intervals, tol=tol, branch=branch)
     except AnalysisError as error:
         return Verification(linkage.name, (_analysis_failed("analysis", "position analysis along "
                                                             "the grid", error),))
     steps, centers = plan(result, motion, samples)
     at = (centers[:, None] + steps.h * OFFSETS[None, :]).ravel()
     try:
-        stencil = analyse(linkage, motion, at=at, intervals=intervals, tol=tol)
+        stencil = analyse(linkage, motion, at=at, intervals=intervals, tol=tol, branch=branch)
     except AnalysisError as error:
         return Verification(linkage.name, (
             residual_check(result, None, tol),

@@ -20,7 +20,6 @@ printed to six digits is told apart from a quantity that differs in the sixth di
 from __future__ import annotations
 
 import csv
-import io
 import math
 import os
 import re
@@ -33,8 +32,9 @@ from ..core.record import frozen
 from ..input.source import suggest
 from ..model.linkage import Linkage
 
-#: Largest CSV accepted (a table of 100,000 rows of ten columns is ~15 MB).
-MAX_FILE_BYTES = 50_000_000
+#: Largest CSV accepted: 1,000,001 rows of ten 12-character cells is ~130 MB. The rows are
+#: parsed as they are read (:func:`read_export`), so memory does not grow with the text.
+MAX_FILE_BYTES = 200_000_000
 #: Extra allowance, in units of the last printed digit, for the exporting program's own error.
 #: Half a unit: a program that prints d digits is taken to be accurate to about the last one.
 DEFAULT_SLACK = 0.5
@@ -64,6 +64,10 @@ LABELS = {"relative": "relative α", "reversed": "−α", "adams": "Adams-style 
 
 _NUMBER = re.compile(r"^[+-]?(?P<int>\d*)(?:\.(?P<frac>\d*))?(?:[eEdD](?P<exp>[+-]?\d+))?$")
 _UNIT = re.compile(r"^(?P<name>.*?)\s*[\[(](?P<unit>[^\[\]()]*)[\])]\s*$")
+_VELOCITY_WORDS = {
+    "rad": ("rad/s", "rad/sec"),
+    "deg": ("deg/s", "deg/sec", "°/s", "°/sec"),
+}
 _UNIT_WORDS = {
     "rad": ("rad/s^2", "rad/s**2", "rad/s²", "rad/s2", "rad/sec^2", "rad/sec²", "rad/sec**2"),
     "deg": ("deg/s^2", "deg/s**2", "deg/s²", "deg/s2", "deg/sec^2", "deg/sec²", "deg/sec**2",
@@ -73,7 +77,7 @@ _UNIT_WORDS = {
 
 @frozen
 class Column:
-    """One acceleration column of an export.
+    """One exported column compared with a pair.
 
     Attributes
     ----------
@@ -85,11 +89,15 @@ class Column:
         The pair it is compared with.
     unit : {"rad", "deg"}
     values : ndarray, shape (N,)
-        In rad/s².
-    rounding : ndarray, shape (N,)
-        One unit in the last printed digit of each value, rad/s².
-    digits : ndarray of int, shape (N,)
+        In rad/s² (rad/s for a velocity column).
+    places : ndarray of int8, shape (N,)
+        Exponent ``k`` of the last printed digit of each value (its place is ``10^k``, in
+        the file's unit).
+    digits : ndarray of int8, shape (N,)
         Significant digits printed (0 for a printed zero).
+    kind : {"acceleration", "velocity"}
+        From the header's unit (``[deg/s]`` or ``[deg/s^2]``) or, without one, from its name
+        (a name containing "velocity" is a velocity); default acceleration.
     """
 
     header: str
@@ -97,19 +105,46 @@ class Column:
     pair: str
     unit: str
     values: np.ndarray
-    rounding: np.ndarray
+    places: np.ndarray
     digits: np.ndarray
+    kind: str = "acceleration"
+
+    @property
+    def rounding(self) -> np.ndarray:
+        """One unit in the last printed digit of each value, rad/s² (rad/s)."""
+        return self.unit_in_last_digit(slice(None))
+
+    def unit_in_last_digit(self, rows) -> np.ndarray:
+        """:attr:`rounding` of the values at ``rows`` (an index or a slice)."""
+        return np.power(10.0, self.places[rows].astype(float)) * UNITS[self.unit]
+
+    @property
+    def order(self) -> int:
+        """Time-derivative order of the quantity: 2 for an acceleration, 1 for a velocity."""
+        return 2 if self.kind == "acceleration" else 1
 
 
 @frozen
 class Export:
-    """A table read from a CSV export: instants and columns."""
+    """A table read from a CSV export: instants, compared columns, and the columns skipped.
+
+    Attributes
+    ----------
+    file, time_header : str
+    t : ndarray, shape (N,)
+    lines : ndarray of int, shape (N,)
+        The file line of each row.
+    columns : tuple of Column
+    skipped : tuple of (int, str)
+        Number and header of each column that names no pair and is not mapped.
+    """
 
     file: str
     time_header: str
     t: np.ndarray
     lines: np.ndarray
     columns: tuple
+    skipped: tuple = ()
 
 
 @frozen
@@ -120,13 +155,14 @@ class Match:
     ----------
     column : Column
     matches : tuple of str
-        Keys of :data:`CANDIDATES` the column matches, in preference order.
+        Keys of :data:`CANDIDATES` (:data:`VELOCITY_CANDIDATES`) the column matches, in
+        preference order.
     verdict : str
         The first of ``matches``, or ``"none"``.
     nearest : str
         The verdict, or for ``"none"`` the candidate with the smallest largest error.
     error : float
-        Largest ``|value − candidate|`` of ``nearest``, rad/s².
+        Largest ``|value − candidate|`` of ``nearest``, rad/s² (rad/s).
     in_digits : float
         The same, in units of the last printed digit (the value of largest such ratio).
     t : float
@@ -142,7 +178,36 @@ class Match:
     t: float
 
 
+@frozen
+class Inconsistency:
+    """A pair whose exported velocity and acceleration cannot both be right: the velocity is
+    printed as zero at every row while the acceleration is not zero at several (ω ≡ 0 over the
+    rows means α = dω/dt ≡ 0, and then E = Ω_parent × ω s = 0 as well, so |α#| = 0 too).
+
+    Attributes
+    ----------
+    pair : str
+    velocity, acceleration : Column
+    nonzero : int
+        Rows where the acceleration exceeds its rounding.
+    varies : bool
+        Whether the acceleration changes over the rows (beyond its rounding).
+    """
+
+    pair: str
+    velocity: Column
+    acceleration: Column
+    nonzero: int
+    varies: bool
+
+
 # --------------------------------------------------------------------------- reading
+#: Largest number of data rows (the limit of grid intervals, plus one).
+MAX_ROWS = 1_000_001
+#: Rows parsed into arrays at a time.
+READ_BLOCK = 50_000
+
+
 def last_digit(text: str):
     """Place of the last printed digit and the number of significant digits of a number.
 
@@ -155,23 +220,31 @@ def last_digit(text: str):
     digits : int
         Significant digits (0 if every digit is 0).
     """
+    exponent, digits = _last_place(text)
+    return 10.0 ** exponent, digits
+
+
+def _last_place(text: str):
+    """``(k, digits)``: the last printed digit is in the place ``10^k`` (:func:`last_digit`)."""
     match = _NUMBER.match(text.strip())
     if not match or not (match.group("int") or match.group("frac")):
         raise ValueError(text)
     whole, frac = match.group("int") or "", match.group("frac") or ""
     exponent = int(match.group("exp") or 0)
     mantissa = (whole + frac).lstrip("0")
-    return 10.0 ** (exponent - len(frac)), len(mantissa)
+    return exponent - len(frac), len(mantissa)
 
 
 def read_export(path: str, linkage: Linkage, mapping=None, unit: str | None = None,
                 time_column: str | None = None) -> Export:
-    """Read a CSV of joint angular accelerations.
+    """Read a CSV of joint angular accelerations (and velocities), row by row.
 
     The first line that is neither blank nor a ``#`` comment is the header: a time column
-    (named ``t`` or ``time``, or ``time_column``) and one column per pair, named as the pair or
-    mapped to one by ``mapping``. A header may carry its unit in brackets, ``1-2 [deg/s^2]``.
-    Delimiter: ``,``, ``;`` or tab, whichever the header uses.
+    (named ``t`` or ``time``, or ``time_column``) and columns named as pairs or mapped to one by
+    ``mapping``; other columns are skipped (``Export.skipped``). A header may carry its unit in
+    brackets: ``1-2 [deg/s^2]`` (an acceleration), ``1-2 [deg/s]`` (a velocity). Delimiter:
+    ``,``, ``;`` or tab, whichever the header uses. The rows are parsed as they are read, into
+    arrays of ~10 bytes a value, so memory does not grow with the text.
 
     Parameters
     ----------
@@ -183,17 +256,25 @@ def read_export(path: str, linkage: Linkage, mapping=None, unit: str | None = No
     Raises
     ------
     InputError
-        Naming the file, the line and the column: no such file, an empty file, no header, an
-        unknown or duplicate column, a ragged row, a cell that is not a finite number, a time
-        outside the motion, a prismatic pair.
+        Naming the file, the line and the column: no such file, an empty file, no header, a
+        duplicate column, a ragged row, a cell that is not a finite number, a prismatic pair,
+        no column to compare, too many rows.
     """
     mapping = dict(mapping or {})
-    text = _read_text(path)
-    rows = _rows(text, path)
-    if not rows:
-        raise InputError("the file is empty: expected a header line naming the time column and "
-                         "one column per pair, then one line per instant", file=path)
-    header_line, header = rows[0]
+    with _open_export(path) as handle:
+        rows = _rows(handle, path)
+        first = next(rows, None)
+        if first is None:
+            raise InputError("the file is empty: expected a header line naming the time column "
+                             "and one column per pair, then one line per instant", file=path)
+        header_line, header = first
+        layout = _layout(header, header_line, path, linkage, mapping, unit, time_column)
+        return _read_rows(rows, path, header, header_line, layout)
+
+
+def _layout(header, header_line, path, linkage, mapping, unit, time_column):
+    """What each column of the header is: (time index, names, [(index, pair, unit, kind)],
+    skipped)."""
     if all(_is_number(cell) for cell in header):
         raise InputError("no header line: the first line holds numbers; add a line naming the "
                          "columns, e.g. time," + ",".join(linkage.pair_names), file=path,
@@ -203,11 +284,15 @@ def read_export(path: str, linkage: Linkage, mapping=None, unit: str | None = No
         name, cell_unit = _split_unit(cell, path, header_line, number)
         names.append(name)
         units.append(cell_unit)
-    for number, name in enumerate(names, 1):
+    kinds = [cell_unit[1] if isinstance(cell_unit, tuple) else
+             ("velocity" if "velocity" in name.lower() else "acceleration")
+             for name, cell_unit in zip(names, units)]
+    keys = list(zip(names, kinds))       # a pair's velocity and acceleration may share a name
+    for number, (name, key) in enumerate(zip(names, keys), 1):
         if not name:
             raise InputError(f"column {number} has no name", file=path, line=header_line)
-        if names.index(name) != number - 1:
-            raise InputError(f"column {number} '{name}' repeats column {names.index(name) + 1}",
+        if keys.index(key) != number - 1:
+            raise InputError(f"column {number} '{name}' repeats column {keys.index(key) + 1}",
                              file=path, line=header_line)
     time_index = _time_index(names, time_column, path, header_line)
     if units[time_index] not in (None, "s"):
@@ -222,52 +307,85 @@ def read_export(path: str, linkage: Linkage, mapping=None, unit: str | None = No
                              f"{suggest(header_name, names)}", file=path, line=header_line)
     if unit is not None and unit not in UNITS:
         raise InputError(f"--unit {unit}: expected rad or deg")
-    data = rows[1:]
-    if not data:
-        raise InputError("no data lines after the header", file=path, line=header_line)
-    for line, row in data:
-        if len(row) != len(header):
-            raise InputError(f"this line has {len(row)} cells, the header has {len(header)}",
-                             file=path, line=line)
-    lines = np.array([line for line, _ in data])
-    t = np.array([_cell(row[time_index], path, line, time_index + 1, names[time_index])
-                  for line, row in data])
-    columns = []
+    compared, skipped = [], []
     for index, name in enumerate(names):
         if index == time_index:
             continue
         pair = mapping.get(name, name if name in linkage.pair_names else None)
         if pair is None:
-            raise InputError(f"column {index + 1} '{name}' is not a pair of {linkage.name} "
-                             f"(pairs: {', '.join(linkage.pair_names)}); map it with "
-                             f"--column PAIR={name}", file=path, line=header_line)
+            skipped.append((index + 1, name))
+            continue
         if not linkage.pairs[linkage.pair_index(pair)].is_angular:
             raise InputError(f"column {index + 1} '{name}': pair {pair} is prismatic and has no "
                              "angular acceleration", file=path, line=header_line)
-        column_unit = units[index] or unit or "rad"
-        if units[index] and unit and units[index] != unit:
-            raise InputError(f"column {index + 1} '{name}' says {units[index]}/s² but --unit is "
-                             f"{unit}", file=path, line=header_line)
-        if column_unit not in UNITS:
+        column_unit, kind = units[index], kinds[index]
+        if isinstance(column_unit, tuple):
+            column_unit = column_unit[0]
+        if column_unit and unit and column_unit != unit:
+            suffix = "/s²" if kind == "acceleration" else "/s"
+            raise InputError(f"column {index + 1} '{name}' says {column_unit}{suffix} but --unit "
+                             f"is {unit}", file=path, line=header_line)
+        if column_unit == "s":
             raise InputError(f"column {index + 1} '{name}': an angular acceleration is in rad/s² "
                              f"or deg/s², not {column_unit}", file=path, line=header_line)
-        values, rounding, digits = [], [], []
-        for line, row in data:
-            values.append(_cell(row[index], path, line, index + 1, name))
-            place, count = last_digit(row[index])
-            rounding.append(place)
-            digits.append(count)
-        factor = UNITS[column_unit]
-        columns.append(Column(name, index + 1, pair, column_unit, np.array(values) * factor,
-                              np.array(rounding) * factor, np.array(digits, dtype=int)))
-    if not columns:
-        raise InputError("no acceleration columns: only a time column", file=path,
+        compared.append((index, pair, column_unit or unit or "rad", kind))
+    if not compared:
+        named = ", ".join(f"'{name}'" for _, name in skipped) or "none"
+        raise InputError(f"no column to compare: no column but the time names a pair of "
+                         f"{linkage.name} (pairs: {', '.join(linkage.pair_names)}; columns: "
+                         f"{named}); map one with --column PAIR=HEADER", file=path,
                          line=header_line)
-    return Export(path, names[time_index], t, lines, tuple(columns))
+    return time_index, names, compared, tuple(skipped)
+
+
+def _read_rows(rows, path, header, header_line, layout) -> Export:
+    """Parse the data rows into arrays, :data:`READ_BLOCK` rows at a time."""
+    from array import array
+
+    time_index, names, compared, skipped = layout
+    width = len(header)
+    t, lines = array("d"), array("l")
+    values = [array("d") for _ in compared]
+    places = [array("b") for _ in compared]
+    digits = [array("b") for _ in compared]
+    count = 0
+    for line, row in rows:
+        if len(row) != width:
+            raise InputError(f"this line has {len(row)} cells, the header has {width}",
+                             file=path, line=line)
+        count += 1
+        if count > MAX_ROWS:
+            raise InputError(f"more than {MAX_ROWS:,} data lines (the limit: one per instant of "
+                             "the finest grid); split the export", file=path, line=line)
+        t.append(_cell(row[time_index], path, line, time_index + 1, names[time_index])[0])
+        lines.append(line)
+        for c, (index, _, _, _) in enumerate(compared):
+            value, place, count_digits = _cell(row[index], path, line, index + 1, names[index])
+            values[c].append(value)
+            places[c].append(max(-128, min(127, place)))
+            digits[c].append(min(127, count_digits))
+    if not count:
+        raise InputError("no data lines after the header", file=path, line=header_line)
+    columns = []
+    for c, (index, pair, column_unit, kind) in enumerate(compared):
+        factor = UNITS[column_unit]
+        columns.append(Column(names[index], index + 1, pair, column_unit,
+                              np.frombuffer(values[c], dtype=float) * factor,
+                              np.frombuffer(places[c], dtype=np.int8).copy(),
+                              np.frombuffer(digits[c], dtype=np.int8).copy(), kind))
+    return Export(path, names[time_index], np.frombuffer(t, dtype=float).copy(),
+                  np.frombuffer(lines, dtype=np.dtype("l")).copy(), tuple(columns), skipped)
 
 
 def check_times(export: Export, grid) -> None:
-    """Every instant inside the motion's time range (``TimeGrid.contains``), else InputError."""
+    """Every instant inside the motion's time range (``TimeGrid.contains``), else InputError
+    at the first row outside."""
+    inside = np.array([grid.contains(float(x)) for x in (export.t.min(), export.t.max())])
+    if inside.all():
+        low, high = grid.start, grid.stop
+        outside = (export.t < low) | (export.t > high)
+        if not outside.any():
+            return
     for t, line in zip(export.t, export.lines):
         if not grid.contains(float(t)):
             raise InputError(f"column '{export.time_header}': t = {t:g} s is outside the motion's "
@@ -275,52 +393,84 @@ def check_times(export: Export, grid) -> None:
                              line=int(line))
 
 
-def _read_text(path: str) -> str:
-    if not os.path.exists(path):
-        raise InputError("no such file", file=path)
-    if os.path.isdir(path):
-        raise InputError("is a directory, not a CSV file", file=path)
-    size = os.path.getsize(path)
-    if size > MAX_FILE_BYTES:
-        raise InputError(f"file is too large ({size} bytes; the limit is {MAX_FILE_BYTES})",
-                         file=path)
-    try:
-        with open(path, "rb") as handle:
-            raw = handle.read()
-    except OSError as error:
-        raise InputError(f"cannot read: {error.strerror}", file=path) from None
-    if b"\0" in raw:
-        raise InputError("is a binary file, not a CSV table", file=path)
-    try:
-        return raw.decode("utf-8-sig")
-    except UnicodeDecodeError as error:
-        line = raw[: error.start].count(b"\n") + 1
-        raise InputError(f"is not UTF-8 text (byte {error.start})", file=path, line=line) from None
+class _open_export:
+    """The export opened for reading as text, line by line (``with``): the one place a file
+    is opened, and where what may be read is bounded — a missing file, a folder, more than
+    :data:`MAX_FILE_BYTES` (counted as read, so an endless stream stops there too), a NUL
+    byte (binary) or bytes that are not UTF-8 are InputErrors naming the file (and line)."""
+
+    def __init__(self, path: str):
+        self.path = path
+
+    def __enter__(self):
+        path = self.path
+        if not os.path.exists(path):
+            raise InputError("no such file", file=path)
+        if os.path.isdir(path):
+            raise InputError("is a directory, not a CSV file", file=path)
+        size = os.path.getsize(path)
+        if size > MAX_FILE_BYTES:
+            raise InputError(f"file is too large ({size} bytes; the limit is {MAX_FILE_BYTES})",
+                             file=path)
+        try:
+            self.handle = open(path, "rb")  # noqa: SIM115 (closed by __exit__)
+        except OSError as error:
+            raise InputError(f"cannot read: {error.strerror}", file=path) from None
+        return self._lines()
+
+    def __exit__(self, *exc):
+        self.handle.close()
+        return False
+
+    def _lines(self):
+        read = 0
+        for number, raw in enumerate(self.handle, 1):
+            read += len(raw)
+            if read > MAX_FILE_BYTES:
+                raise InputError(f"file is too large (more than {MAX_FILE_BYTES} bytes)",
+                                 file=self.path)
+            if b"\0" in raw:
+                raise InputError("is a binary file, not a CSV table", file=self.path)
+            try:
+                text = raw.decode("utf-8-sig" if number == 1 else "utf-8")
+            except UnicodeDecodeError as error:
+                raise InputError(f"is not UTF-8 text (byte {read - len(raw) + error.start})",
+                                 file=self.path, line=number) from None
+            yield text
 
 
-def _rows(text: str, path: str) -> list:
-    """(line number, cells) of every line that is not blank or a ``#`` comment.
+def _rows(lines, path: str):
+    """(line number, cells) of every line that is not blank or a ``#`` comment, one at a time.
 
-    Cells are stripped; empty cells after the last delimiter are dropped (a trailing comma).
+    The delimiter is the one of ``,``, ``;``, tab the first such line uses most. Cells are
+    stripped; empty cells after the last delimiter are dropped (a trailing comma).
     """
-    lines = text.splitlines()
-    first = next((line for line in lines if line.strip() and not line.lstrip().startswith("#")), "")
-    delimiter = max((",", ";", "\t"), key=first.count) if first else ","
-    rows = []
-    reader = csv.reader(io.StringIO(text), delimiter=delimiter, strict=True)
+    lines = iter(lines)
+    skipped = 0
+    first = None
+    for text in lines:
+        if text.strip() and not text.lstrip().startswith("#"):
+            first = text
+            break
+        skipped += 1
+    if first is None:
+        return
+    delimiter = max((",", ";", "\t"), key=first.count)
+    from itertools import chain
+
+    reader = csv.reader(chain([first], lines), delimiter=delimiter, strict=True)
     try:
         for cells in reader:
-            line = reader.line_num
+            line = skipped + reader.line_num
             if not any(c.strip() for c in cells) or cells[0].lstrip().startswith("#"):
                 continue
             cells = [c.strip() for c in cells]
             while cells and not cells[-1]:
                 cells.pop()
-            rows.append((line, cells))
+            yield line, cells
     except csv.Error as error:
         raise InputError(f"not a readable CSV table: {error}", file=path,
-                         line=reader.line_num) from None
-    return rows
+                         line=skipped + reader.line_num) from None
 
 
 def _is_number(cell: str) -> bool:
@@ -332,7 +482,8 @@ def _is_number(cell: str) -> bool:
 
 
 def _split_unit(cell: str, path, line, number):
-    """``"1-2 [deg/s^2]"`` → ``("1-2", "deg")``; ``"time (s)"`` → ``("time", "s")``."""
+    """``"1-2 [deg/s^2]"`` → ``("1-2", ("deg", "acceleration"))``; ``"1-2 [rad/s]"`` →
+    ``("1-2", ("rad", "velocity"))``; ``"time (s)"`` → ``("time", "s")``."""
     match = _UNIT.match(cell)
     if not match or not match.group("name").strip():
         return cell.strip(), None
@@ -341,9 +492,13 @@ def _split_unit(cell: str, path, line, number):
         return match.group("name").strip(), "s"
     for unit, spellings in _UNIT_WORDS.items():
         if word in spellings:
-            return match.group("name").strip(), unit
+            return match.group("name").strip(), (unit, "acceleration")
+    for unit, spellings in _VELOCITY_WORDS.items():
+        if word in spellings:
+            return match.group("name").strip(), (unit, "velocity")
     raise InputError(f"column {number} '{cell}': unknown unit '{match.group('unit')}' (time "
-                     "in s; accelerations in rad/s^2 or deg/s^2)", file=path, line=line)
+                     "in s; accelerations in rad/s^2 or deg/s^2, velocities in rad/s or deg/s)",
+                     file=path, line=line)
 
 
 def _time_index(names, time_column, path, line) -> int:
@@ -359,11 +514,12 @@ def _time_index(names, time_column, path, line) -> int:
                      file=path, line=line)
 
 
-def _cell(text: str, path, line, number, name) -> float:
+def _cell(text: str, path, line, number, name):
+    """``(value, place exponent, digits)`` of one cell, or an InputError naming it."""
     if not text:
         raise InputError(f"column {number} '{name}' is empty", file=path, line=int(line))
     try:
-        last_digit(text)
+        place, digits = _last_place(text)
         value = float(text.replace("D", "E").replace("d", "e"))
     except ValueError:
         raise InputError(f"column {number} '{name}': '{text}' is not a number", file=path,
@@ -371,24 +527,44 @@ def _cell(text: str, path, line, number, name) -> float:
     if not math.isfinite(value):
         raise InputError(f"column {number} '{name}': '{text}' is not a finite number", file=path,
                          line=int(line))
-    return value
+    return value, place, digits
 
 
 # --------------------------------------------------------------------------- matching
-def candidates(result: Result, export: Export, pair: str) -> dict:
-    """Our quantities for ``pair`` at the export's instants, rad/s² (keys of :data:`CANDIDATES`)."""
-    rows = _rows_of(result, export)
+#: What a velocity column can be: the relative ω, |ω| (Adams' WM(I, J), the magnitude of the
+#: relative angular velocity ω s, the same in any frame), or −ω.
+VELOCITY_CANDIDATES = {
+    "relative": "relative ω",
+    "magnitude": "|ω|, the magnitude of the relative ω (Adams' default WM)",
+    "reversed": "−ω (the axis reversed: markers I and J swapped)",
+}
+VELOCITY_LABELS = {"relative": "relative ω", "reversed": "−ω", "magnitude": "|ω|", "none": "none"}
+
+
+def label(key: str, kind: str = "acceleration") -> str:
+    """Short name of candidate ``key`` for a column of ``kind``."""
+    return (LABELS if kind == "acceleration" else VELOCITY_LABELS)[key]
+
+
+def candidates(result: Result, export: Export, pair: str, kind: str = "acceleration",
+               rows=None) -> dict:
+    """Our quantities for ``pair`` at the export's instants (or at ``rows`` of ``result``),
+    rad/s² or rad/s (keys of :data:`CANDIDATES` or :data:`VELOCITY_CANDIDATES`)."""
+    rows = _rows_of(result, export.t) if rows is None else rows
     j = result.linkage.pair_index(pair)
+    if kind == "velocity":
+        omega = result.qd[rows, j]
+        return {"relative": omega, "magnitude": np.abs(omega), "reversed": -omega}
     alpha = result.qdd[rows, j]
     return {"relative": alpha, "adams": result.adams_magnitude[rows, j],
             "magnitude": np.abs(alpha), "reversed": -alpha}
 
 
-def _rows_of(result: Result, export: Export):
-    """Row of ``result`` for each instant of the export (``analyse`` sorts and deduplicates)."""
-    rows = np.searchsorted(result.t, export.t)
+def _rows_of(result: Result, t):
+    """Row of ``result`` for each instant ``t`` (``analyse`` sorts and deduplicates)."""
+    rows = np.searchsorted(result.t, t)
     rows = np.clip(rows, 0, len(result.t) - 1)
-    if not np.all(result.t[rows] == export.t):
+    if not np.all(result.t[rows] == t):
         raise ValueError("the result was not computed at the export's instants")
     return rows
 
@@ -396,6 +572,85 @@ def _rows_of(result: Result, export: Export):
 def tolerance(column: Column, slack: float = DEFAULT_SLACK, scale: float = 0.0):
     """Per value: ``(0.5 + slack)`` units in the last printed digit plus ``OWN_ACCURACY · scale``."""
     return (0.5 + slack) * column.rounding + OWN_ACCURACY * scale
+
+
+class _Worst:
+    """Running figures of one column against one candidate over the rows seen so far."""
+
+    def __init__(self):
+        self.error = 0.0        # largest |value − candidate|
+        self.ratio = -1.0       # largest error / unit of the last digit …
+        self.t = math.nan       # … and its instant
+        self.excess = -math.inf  # largest error − (0.5 + slack) units of the last digit
+
+    def add(self, error, rounding, t, slack) -> None:
+        ratio = error / rounding
+        k = int(np.argmax(ratio))
+        if ratio[k] > self.ratio:
+            self.ratio, self.t = float(ratio[k]), float(t[k])
+        self.error = max(self.error, float(np.max(error)))
+        self.excess = max(self.excess, float(np.max(error - (0.5 + slack) * rounding)))
+
+
+@frozen
+class Reconciliation:
+    """Everything :func:`reconcile_pieces` found.
+
+    Attributes
+    ----------
+    matches : list of Match
+        In the export's column order.
+    relative : dict of str → ndarray, shape (N,)
+        The relative α (rad/s²) of each pair with an acceleration column, at the export's rows
+        in their order.
+    inconsistencies : list of Inconsistency
+    """
+
+    matches: list
+    relative: dict
+    inconsistencies: list
+
+
+def reconcile_pieces(pieces, export: Export, slack: float = DEFAULT_SLACK) -> Reconciliation:
+    """Classify every column of ``export`` against consecutive pieces of one analysis at the
+    export's instants (:func:`kinacc.analysis.analyse_chunks` with ``at=export.t``), one piece
+    at a time: only running maxima are kept per column, and the relative α per row.
+
+    A column matches a candidate when every value is within :func:`tolerance` of it: with
+    the column's scale (its largest value or the candidates') only known at the end, the
+    running figure is the largest ``error − (0.5 + slack)·rounding``, compared at the end with
+    ``OWN_ACCURACY · scale``.
+    """
+    order = np.argsort(export.t, kind="stable")
+    sorted_t = export.t[order]
+    columns = export.columns
+    worst = [{key: _Worst() for key in (CANDIDATES if c.kind == "acceleration"
+                                         else VELOCITY_CANDIDATES)} for c in columns]
+    scale = [float(np.max(np.abs(c.values))) for c in columns]
+    relative = {c.pair: np.empty(len(export.t)) for c in columns if c.kind == "acceleration"}
+    for piece in pieces:
+        a = int(np.searchsorted(sorted_t, piece.t[0], side="left"))
+        b = int(np.searchsorted(sorted_t, piece.t[-1], side="right"))
+        index = order[a:b]                                   # export rows in this piece
+        t = export.t[index]
+        rows = _rows_of(piece, t)
+        for pair, values in relative.items():
+            values[index] = piece.qdd[rows, piece.linkage.pair_index(pair)]
+        for c, column in enumerate(columns):
+            quantities = candidates(piece, export, column.pair, column.kind, rows)
+            values = column.values[index]
+            rounding = column.unit_in_last_digit(index)
+            for key, value in quantities.items():
+                scale[c] = max(scale[c], float(np.max(np.abs(value), initial=0.0)))
+                worst[c][key].add(np.abs(values - value), rounding, t, slack)
+    matches = []
+    for c, column in enumerate(columns):
+        found = [key for key, w in worst[c].items() if w.excess <= OWN_ACCURACY * scale[c]]
+        verdict = found[0] if found else "none"
+        nearest = verdict if found else min(worst[c], key=lambda key: worst[c][key].ratio)
+        w = worst[c][nearest]
+        matches.append(Match(column, tuple(found), verdict, nearest, w.error, w.ratio, w.t))
+    return Reconciliation(matches, relative, inconsistencies(export, slack))
 
 
 def reconcile(result: Result, export: Export, slack: float = DEFAULT_SLACK) -> list:
@@ -406,31 +661,44 @@ def reconcile(result: Result, export: Export, slack: float = DEFAULT_SLACK) -> l
     list of Match
         In the export's column order.
     """
-    matches = []
-    for column in export.columns:
-        quantities = candidates(result, export, column.pair)
-        scale = max(float(np.max(np.abs(column.values))),
-                    max(float(np.max(np.abs(q))) for q in quantities.values()))
-        allowed = tolerance(column, slack, scale)
-        found, worst = [], {}
-        for key, value in quantities.items():
-            error = np.abs(column.values - value)
-            ratio = error / column.rounding
-            k = int(np.argmax(ratio))
-            worst[key] = (float(np.max(error)), float(ratio[k]), float(export.t[k]))
-            if np.all(error <= allowed):
-                found.append(key)
-        verdict = found[0] if found else "none"
-        nearest = verdict if found else min(worst, key=lambda key: worst[key][1])
-        error, in_digits, t = worst[nearest]
-        matches.append(Match(column, tuple(found), verdict, nearest, error, in_digits, t))
-    return matches
+    return reconcile_pieces([result], export, slack).matches
+
+
+#: Rows at which the acceleration must exceed its rounding, beside a velocity printed as zero
+#: at every row, to flag the pair: one such row is a turning point (ω = 0, α ≠ 0 at that
+#: instant); at two or more sampled instants with ω = 0 at every sample, ω would have to
+#: oscillate between the samples.
+NONZERO_ROWS = 2
+
+
+def inconsistencies(export: Export, slack: float = DEFAULT_SLACK) -> list:
+    """Pairs whose exported velocity is zero at every row (printed as 0 to its digits, i.e.
+    within ``(0.5 + slack)`` units of its last digit) while its exported acceleration is not
+    zero at :data:`NONZERO_ROWS` rows or more (:class:`Inconsistency`). Needs at least three rows.
+    """
+    if len(export.t) < 3:
+        return []
+    found = []
+    for velocity in (c for c in export.columns if c.kind == "velocity"):
+        if np.any(np.abs(velocity.values) > (0.5 + slack) * velocity.rounding):
+            continue
+        for acceleration in (c for c in export.columns
+                             if c.kind == "acceleration" and c.pair == velocity.pair):
+            allowed = (0.5 + slack) * acceleration.rounding
+            nonzero = int(np.count_nonzero(np.abs(acceleration.values) > allowed))
+            if nonzero >= NONZERO_ROWS:
+                spread = float(np.max(acceleration.values) - np.min(acceleration.values))
+                found.append(Inconsistency(velocity.pair, velocity, acceleration, nonzero,
+                                           spread > 2 * float(np.max(allowed))))
+    return found
 
 
 def advice(match: Match) -> str:
     """One sentence for the user about this column."""
     c = match.column
     also = [k for k in match.matches if k != match.verdict]
+    if c.kind == "velocity":
+        return _velocity_advice(match)
     if match.verdict == "relative":
         note = " (|α#| and |α| coincide with it here)" if "adams" in also else ""
         return f"{c.header} is the relative joint acceleration of {c.pair}: use it as it is{note}."
@@ -450,3 +718,27 @@ def advice(match: Match) -> str:
             f"nearest: {LABELS[match.nearest]} (largest error {match.in_digits:.3g} units of the last "
             f"digit at t = {match.t:.6g} s). Check the column mapping, the unit, or the "
             "program's accuracy (--slack).")
+
+
+def _velocity_advice(match: Match) -> str:
+    c = match.column
+    if match.verdict == "relative":
+        return f"{c.header} is the relative angular velocity ω of {c.pair}: use it as it is."
+    if match.verdict == "reversed":
+        return (f"{c.header} is −ω of {c.pair}: the axis reversed (markers I and J swapped); "
+                "change its sign.")
+    if match.verdict == "magnitude":
+        return f"{c.header} is |ω| of {c.pair} (Adams' default WM): the sign is lost."
+    return (f"{c.header} matches none of ω, −ω, |ω| of {c.pair} to the digits printed; "
+            f"nearest: {VELOCITY_LABELS[match.nearest]} (largest error {match.in_digits:.3g} "
+            f"units of the last digit at t = {match.t:.6g} s). Check the column mapping, the "
+            "unit, or the program's accuracy (--slack).")
+
+
+def inconsistency_text(problem: Inconsistency) -> str:
+    """One sentence flagging an :class:`Inconsistency`."""
+    how = "varies" if problem.varies else "is not zero"
+    return (f"{problem.pair}: inconsistent export — {problem.velocity.header} (velocity) is 0 at "
+            f"every row, but {problem.acceleration.header} (acceleration) {how} "
+            f"({problem.nonzero} rows beyond rounding); with ω ≡ 0, α = dω/dt = 0 and "
+            "|α#| = 0 too: the program's velocity or acceleration output is wrong.")
