@@ -10,7 +10,14 @@ from __future__ import annotations
 import csv
 import math
 
-from ..verify.reconcile import OWN_ACCURACY, UNITS, Export, Reconciliation, advice, label
+from ..verify.reconcile import (
+    OWN_ACCURACY,
+    UNITS,
+    Export,
+    Reconciliation,
+    advice,
+    label,
+)
 from ..verify.reconcile import inconsistency_text as _inconsistency
 
 #: Rows of relative values formatted and written at a time.
@@ -45,9 +52,9 @@ def skipped_lines(export: Export) -> list:
     if not export.skipped:
         return []
     named = ", ".join(f"{number} '{name}'" for number, name in export.skipped)
-    return [f"skipped column{'s' if len(export.skipped) > 1 else ''} {named}: not a pair's "
-            "name; compare one with --column PAIR=HEADER (Adams names joints JOINT_1, "
-            "JOINT_2, … in the order they were made)"]
+    plural = "s" if len(export.skipped) > 1 else ""
+    return [(f"skipped column{plural} {named}: not a pair's name; compare one with --column "
+             "PAIR=HEADER (Adams names joints JOINT_1, JOINT_2, … in the order they were made)")]
 
 
 def _unit(column) -> str:

@@ -287,13 +287,14 @@ def _layout(header, header_line, path, linkage, mapping, unit, time_column):
     kinds = [cell_unit[1] if isinstance(cell_unit, tuple) else
              ("velocity" if "velocity" in name.lower() else "acceleration")
              for name, cell_unit in zip(names, units)]
-    keys = list(zip(names, kinds))       # a pair's velocity and acceleration may share a name
-    for number, (name, key) in enumerate(zip(names, keys), 1):
-        if not name:
+    seen = {}                            # a pair's velocity and acceleration may share a name
+    for number, key in enumerate(zip(names, kinds), 1):
+        if not key[0]:
             raise InputError(f"column {number} has no name", file=path, line=header_line)
-        if keys.index(key) != number - 1:
-            raise InputError(f"column {number} '{name}' repeats column {keys.index(key) + 1}",
+        if key in seen:
+            raise InputError(f"column {number} '{key[0]}' repeats column {seen[key]}",
                              file=path, line=header_line)
+        seen[key] = number
     time_index = _time_index(names, time_column, path, header_line)
     if units[time_index] not in (None, "s"):
         raise InputError(f"column {time_index + 1} '{names[time_index]}': time must be in s, "
@@ -413,7 +414,7 @@ class _open_export:
             raise InputError(f"file is too large ({size} bytes; the limit is {MAX_FILE_BYTES})",
                              file=path)
         try:
-            self.handle = open(path, "rb")  # noqa: SIM115 (closed by __exit__)
+            self.handle = open(path, "rb")  # closed by __exit__
         except OSError as error:
             raise InputError(f"cannot read: {error.strerror}", file=path) from None
         return self._lines()
