@@ -29,7 +29,8 @@ motion:
     ("2*pi*t", True), ("pi/4 + t", True), ("(2*pi)*t", True), ("t*pi", True),
     ("360*t", False), ("90*sin(2*pi*t)", False), ("45*sin(pi*t)", False), ("10*t", False),
     ("180*t/2 + cos(pi*t)", False), ("spin*t", False), ("pi2*t", False),
-    ("30*sin(atan2(1, pi)*t) + pi", True),
+    ("30*sin(atan2(1, pi)*t) + pi", True), ("(atan2(1, 2) - 0.3)*180/pi + 10*t", False),
+    ("q0*180 / pi", False), ("pi*180/pi", True),
 ])
 def test_radian_looking_expressions(source, radians):
     assert looks_like_radians(source) is radians
@@ -61,7 +62,8 @@ def test_a_deg_file_driven_like_radians_is_warned_once(tmp_path, args):
 
 
 @pytest.mark.parametrize("angle, source", [("deg", "360*t"), ("rad", "2*pi*t"),
-                                           ("deg", "2*pi*t rad"), ("deg", "30*sin(2*pi*t)")])
+                                           ("deg", "2*pi*t rad"), ("deg", "30*sin(2*pi*t)"),
+                                           ("deg", "0.5*180/pi + 360*t")])
 def test_no_warning_when_the_unit_is_plain(tmp_path, angle, source):
     _, result = _run(tmp_path, angle, source, "solve", "--at", "0.1")
     assert result.exit_code == 0, result.output

@@ -77,5 +77,7 @@ def looks_like_radians(source: str) -> bool:
     uses ``pi`` as a factor of the angle itself, outside any function's argument
     (``2*pi*t``, ``pi/4 + t``), where degrees are written with 360 or 180. ``pi`` inside a
     function's argument is a frequency (``90*sin(2*pi*t)`` is a 90° swing once a second)
-    and is not counted."""
-    return re.search(r"(?<![A-Za-z0-9_])pi(?![A-Za-z0-9_])", outside_calls(source)) is not None
+    and is not counted, nor is a division by ``pi`` (``q*180/pi`` converts radians to
+    degrees)."""
+    text = re.sub(r"/\s*pi(?![A-Za-z0-9_])", "/", outside_calls(source))
+    return re.search(r"(?<![A-Za-z0-9_])pi(?![A-Za-z0-9_])", text) is not None

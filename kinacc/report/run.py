@@ -80,8 +80,11 @@ def warn_radian_inputs(linkage, motion) -> None:
         return
     line = motion.lines.get("motion.inputs")
     where = f"{linkage.source}:{line}" if line else linkage.source
-    shown = ", ".join(f"{name}: {source}" for name, source in suspects)
-    first = suspects[0][1]
+    def short(text):
+        return text if len(text) <= 40 else text[:39] + "…"
+
+    shown = ", ".join(f"{name}: {short(source)}" for name, source in suspects)
+    first = short(suspects[0][1])
     print(f"kinacc: warning: {where}: angles in this file are in deg, but input {shown} uses pi "
           f"as radians do ({first} is read in deg); write '{first} rad' if radians are meant, "
           f"or the angle in deg (360*t is one turn a second)", file=sys.stderr)
