@@ -92,6 +92,16 @@ def test_four_bar_drawing_is_the_textbook_positions():
     assert np.allclose(ends, [drawn["A"][0], drawn["B"][0]], atol=1e-9)
 
 
+def test_a_slide_is_drawn_where_the_slider_is():
+    """The slider-crank's P pair S: its arrow starts at the pin B (on the slider) and points
+    along the slide, the ground x axis."""
+    linkage, motion = load("slider-crank")
+    result = analyse(linkage, motion, at=[0.2])
+    drawn = drawn_axes(drawing_figure(result, 0), ["S", "B"])
+    assert np.max(np.abs(drawn["S"][0] - drawn["B"][0])) <= 1e-12
+    assert np.abs(drawn["S"][1]) == pytest.approx([1, 0, 0], abs=1e-12)
+
+
 def test_animation_frames_follow_the_motion():
     """Redrawn at another sample, the arrows move to that sample's forward kinematics."""
     linkage, motion = load("fanuc")

@@ -4,8 +4,9 @@ What is drawn comes from forward kinematics of the solved configuration
 (:func:`kinacc.solve.kinematics.configuration`), so a mistyped DH row or a wrong pair point shows
 as a link where none should be:
 
-* each pair as a short arrow along its axis (the sliding direction of a P pair) from the origin
-  of its axis frame, labelled with its name; the fixed link's pairs with a triangle;
+* each pair as a short arrow along its axis from the origin of its axis frame, labelled with
+  its name; the fixed link's pairs with a triangle; a P pair as an arrow along its sliding
+  direction where the slider is (at the slider's other pairs, e.g. the pin of a slider-crank);
 * each link as segments between the axis points of its pairs — a terminal link (an arm's base
   or end-effector) also to its frame's origin (and the tool point); a link with three or more
   pairs as the polygon of their points;
@@ -61,7 +62,8 @@ class Skeleton:
     ----------
     t : ndarray, shape (N,)
     joints : ndarray, shape (N, n, 3)
-        A point on each pair's axis: the origin of its axis frame.
+        A point on each pair's axis: the origin of its axis frame (for a P pair, where the
+        slider is: the mean of the slider's other pair points).
     axes : ndarray, shape (N, n, 3)
         Unit direction of each pair's axis (the sliding direction of a P pair).
     links : dict of str → ndarray, shape (N, m, 3)
@@ -81,8 +83,17 @@ def skeleton(result) -> Skeleton:
     """The skeleton of ``result``'s linkage at each of its samples (module docstring)."""
     linkage = result.linkage
     poses, frames = configuration(linkage, result.q)
-    joints = frames[..., :3, 3]
+    joints = np.array(frames[..., :3, 3])
     axes = frames[..., :3, 2]
+    for j, pair in enumerate(linkage.pairs):
+        if pair.kind != "P":
+            continue
+        # a slide has a direction, not a line: draw it where the slider is, at the child's
+        # other pairs (the pin of a slider-crank), rather than at an arbitrary frame origin
+        others = [i for i, p in enumerate(linkage.pairs) if i != j and pair.child in
+                  (p.parent, p.child) and p.kind != "P"]
+        if others:
+            joints[:, j] = np.mean([frames[:, i, :3, 3] for i in others], axis=0)
     links = {}
     for link in linkage.links:
         on = [j for j, pair in enumerate(linkage.pairs) if link in (pair.parent, pair.child)]
