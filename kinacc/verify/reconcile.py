@@ -345,7 +345,7 @@ def _read_rows(rows, path, header, header_line, layout) -> Export:
 
     time_index, names, compared, skipped = layout
     width = len(header)
-    t, lines = array("d"), array("l")
+    t, lines = array("d"), array("i")
     values = [array("d") for _ in compared]
     places = [array("b") for _ in compared]
     digits = [array("b") for _ in compared]
@@ -375,7 +375,7 @@ def _read_rows(rows, path, header, header_line, layout) -> Export:
                               np.frombuffer(places[c], dtype=np.int8).copy(),
                               np.frombuffer(digits[c], dtype=np.int8).copy(), kind))
     return Export(path, names[time_index], np.frombuffer(t, dtype=float).copy(),
-                  np.frombuffer(lines, dtype=np.dtype("l")).copy(), tuple(columns), skipped)
+                  np.frombuffer(lines, dtype=np.intc).copy(), tuple(columns), skipped)
 
 
 def check_times(export: Export, grid) -> None:
@@ -622,8 +622,9 @@ def reconcile_pieces(pieces, export: Export, slack: float = DEFAULT_SLACK) -> Re
     running figure is the largest ``error − (0.5 + slack)·rounding``, compared at the end with
     ``OWN_ACCURACY · scale``.
     """
-    order = np.argsort(export.t, kind="stable")
-    sorted_t = export.t[order]
+    in_order = bool(np.all(export.t[1:] >= export.t[:-1]))   # as exports are: no sort needed
+    order = None if in_order else np.argsort(export.t, kind="stable")
+    sorted_t = export.t if in_order else export.t[order]
     columns = export.columns
     worst = [{key: _Worst() for key in (CANDIDATES if c.kind == "acceleration"
                                          else VELOCITY_CANDIDATES)} for c in columns]
@@ -632,7 +633,7 @@ def reconcile_pieces(pieces, export: Export, slack: float = DEFAULT_SLACK) -> Re
     for piece in pieces:
         a = int(np.searchsorted(sorted_t, piece.t[0], side="left"))
         b = int(np.searchsorted(sorted_t, piece.t[-1], side="right"))
-        index = order[a:b]                                   # export rows in this piece
+        index = slice(a, b) if in_order else order[a:b]     # export rows in this piece
         t = export.t[index]
         rows = _rows_of(piece, t)
         for pair, values in relative.items():
