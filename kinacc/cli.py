@@ -19,6 +19,7 @@ EPILOG_SOLVE = """\b
 Examples:
   kinacc solve fanuc --at 3.6
   kinacc solve fanuc --at 3.6 --points O3,O6 --scale 1e-3
+  kinacc solve four-bar --at 0.35 --links
   kinacc solve linkages/fanuc-200ib.yaml --format csv > fanuc.csv
   kinacc solve four-bar --at 0 --at 0.35 --format json
   kinacc solve four-bar --plot four-bar.pdf --angle-unit deg
@@ -42,11 +43,29 @@ Examples:
 """
 
 
+def output_option(command):
+    """``--output/-o PATH`` (``solve``, ``compare``, ``reconcile``)."""
+    return click.option("--output", "-o", "output", metavar="PATH", default=None,
+                        help="Write the table, JSON or CSV to PATH instead of stdout; the file "
+                             "is replaced only when complete.")(command)
+
+
+def branch_option(command):
+    """``--branch N|NAME`` (``solve``, ``compare``, ``check``, ``reconcile``)."""
+    return click.option("--branch", "branch", metavar="N|NAME",
+                        help="Follow solution N (or the named one, e.g. front/up/no-flip) "
+                             "of 'kinacc branches' instead of the file's branch.")(command)
+
+
+def quiet_option(command):
+    """``--quiet/-q`` (``solve``, ``compare``, ``reconcile``)."""
+    return click.option("--quiet", "-q", is_flag=True,
+                        help="No progress bar on stderr (for scripts).")(command)
+
+
 def analysis_options(command):
     """The options shared by ``solve`` and ``compare`` (``cli.md``)."""
-    command = click.option("--output", "-o", "output", metavar="PATH", default=None,
-                           help="Write the table, JSON or CSV to PATH instead of stdout; the file "
-                                "is replaced only when complete.")(command)
+    command = output_option(command)
     command = click.option("--intervals", type=click.IntRange(min=1), metavar="N",
                            help="Override the number of time intervals of the motion's grid "
                                 "(the branch is followed along it).")(command)
@@ -59,9 +78,7 @@ def analysis_options(command):
                            help="Where the motion passes through a singular configuration "
                                 "from the branch to another, continue on the other and say so "
                                 "(stderr; 'branch_switches' in JSON) instead of stopping.")(command)
-    command = click.option("--branch", "branch", metavar="N|NAME",
-                           help="Follow solution N (or the named one, e.g. front/up/no-flip) "
-                                "of 'kinacc branches' instead of the file's branch.")(command)
+    command = branch_option(command)
     command = click.option("--strict-limits", "strict_limits", is_flag=True,
                            help="A pair leaving its range (a URDF <limit>) is an error (exit "
                                 "status 1) instead of a warning.")(command)
@@ -110,8 +127,7 @@ class ScaleType(click.ParamType):
 
 def report_options(command):
     """Display and output options of ``solve`` and ``compare`` (figures, units, progress)."""
-    command = click.option("--quiet", "-q", is_flag=True,
-                           help="No progress bar on stderr (for scripts).")(command)
+    command = quiet_option(command)
     command = click.option("--scale", type=ScaleType(), default="auto", show_default=True,
                            metavar="auto|1|1e-3|…",
                            help="Show accelerations in multiples of this power of ten, e.g. 1e-3 "
@@ -182,14 +198,18 @@ def main():
               help="Also report the acceleration of points: O3 is the origin of link 3's frame, "
                    "O6+[0,0,80] a point of link 6 in its frame's coordinates, TCP the tool "
                    "frame's origin; comma-separated, repeatable. Table and JSON.")
+@click.option("--links", is_flag=True,
+              help="Also report every link's absolute angular velocity ω and acceleration α "
+                   "(ground frame) and its frame origin's velocity and acceleration. Table and "
+                   "JSON.")
 def solve(linkage, motion, strict_limits, at, fmt, intervals, output, branch, allow_switch, plot,
-          angle_unit, scale, quiet, points):
+          angle_unit, scale, quiet, points, links):
     """Full analysis of a linkage + motion file: pair positions, velocities, accelerations."""
     with errors_to_status():
         from .report import run
 
         run.solve(_request(linkage, at, fmt, intervals, branch, plot, angle_unit, scale, quiet,
-                           points=tuple(points), allow_branch_switch=allow_switch,
+                           points=tuple(points), links=links, allow_branch_switch=allow_switch,
                            output=output, motion=motion, strict_limits=strict_limits))
 
 
@@ -219,6 +239,7 @@ Examples:
   kinacc check fanuc
   kinacc check my-arm.yaml --samples 360
   kinacc check four-bar --format json
+  kinacc check four-bar --branch 1
 """
 
 
@@ -232,7 +253,8 @@ Examples:
               show_default=True, help="table for people; json for programs.")
 @click.option("--intervals", type=click.IntRange(min=1), metavar="N",
               help="Override the number of time intervals of the motion's grid.")
-def check(linkage, motion, samples, fmt, intervals):
+@branch_option
+def check(linkage, motion, samples, fmt, intervals, branch):
     """Run the analysis and double-check it by independent routes: residuals, finite
     differences of positions and rates, rotation matrices instead of screws, and the identities
     of the Adams-style acceleration. Exit status 1 if any check fails."""
@@ -243,7 +265,7 @@ def check(linkage, motion, samples, fmt, intervals):
         from .verify.check import DEFAULT_SAMPLES, verify
 
         verification = verify(*load(linkage, motion), intervals=intervals,
-                              samples=samples or DEFAULT_SAMPLES)
+                              samples=samples or DEFAULT_SAMPLES, branch=parse_branch(branch))
         if fmt == "json":
             sys.stdout.write(checks.to_json(verification))
         else:
@@ -258,7 +280,8 @@ EPILOG_RECONCILE = """\b
 Examples:
   kinacc reconcile four-bar four_bar.csv
   kinacc reconcile fanuc adams.csv --unit deg --column 1-2=JOINT_2 --column 2-3=JOINT_3
-  kinacc reconcile fanuc adams.csv --time TIME --format csv > relative.csv
+  kinacc reconcile fanuc adams.csv --time TIME --format csv -o relative.csv
+  kinacc reconcile four-bar export.csv --branch 1 -q
 """
 
 
@@ -291,27 +314,60 @@ def _column_option(ctx, param, values):
               show_default=True, help="table for people; csv writes the relative values.")
 @click.option("--intervals", type=click.IntRange(min=1), metavar="N",
               help="Override the number of time intervals of the motion's grid.")
-def reconcile(linkage, export, motion, columns, unit, time_column, slack, fmt, intervals):
-    """Say what each column of a CSV of joint angular accelerations exported from a multibody
-    program (Adams, SolidWorks Motion) is — the relative α, −α, |α| or the Adams-style |α#| —
-    and print the relative values at the same instants."""
+@output_option
+@branch_option
+@quiet_option
+def reconcile(linkage, export, motion, columns, unit, time_column, slack, fmt, intervals, output,
+              branch, quiet):
+    """Say what each column of a CSV of joint angular accelerations (or velocities) exported
+    from a multibody program (Adams, SolidWorks Motion) is — the relative α, −α, |α| or the
+    Adams-style |α#| — and print the relative values at the same instants. Columns that name
+    no pair are skipped with a note. Exit status 1 if a compared column matches nothing or a
+    pair's exported velocity and acceleration contradict each other."""
     with errors_to_status():
         check_intervals(intervals)
-        from .analysis import analyse, load
-        from .report import reconciliation
-        from .verify.reconcile import DEFAULT_SLACK, check_times, read_export
-        from .verify.reconcile import reconcile as classify
+        from .report.reconciliation import run
+        from .verify.reconcile import DEFAULT_SLACK
+
+        status = run(linkage, export, columns, unit, time_column,
+                     DEFAULT_SLACK if slack is None else slack, fmt, intervals, output,
+                     parse_branch(branch), quiet, motion)
+        if status:
+            raise SystemExit(status)
+
+
+EPILOG_DRAW = """\b
+Examples:
+  kinacc draw fanuc --at 0 -o fanuc.png
+  kinacc draw four-bar --animate four-bar.gif
+  kinacc draw my-arm.yaml --at 1.5 --frames -o arm.svg
+"""
+
+
+@main.command(epilog=EPILOG_DRAW)
+@click.argument("linkage", metavar="NAME|FILE")
+@click.option("--at", "at", type=float, default=None, metavar="T",
+              help="The instant drawn (s); default: the start of the motion.")
+@click.option("--output", "-o", "output", metavar="PATH", default=None,
+              help="Write the drawing at --at to PATH (.png, .svg or .pdf).")
+@click.option("--animate", metavar="PATH.gif", default=None,
+              help="Write an animation over the whole motion to PATH.gif.")
+@click.option("--steps", type=click.IntRange(min=2, max=2000), default=60, show_default=True,
+              metavar="N", help="Frames of the animation, spread evenly over the motion.")
+@click.option("--frames", is_flag=True, help="Also draw every link frame's x/y/z axes.")
+@branch_option
+@motion_option
+def draw(linkage, motion, at, output, animate, steps, frames, branch):
+    """A picture of the linkage: links as segments between the pair axes, pair axes as labelled
+    arrows, from forward kinematics of the solved configuration (a mistyped DH row or pair
+    point shows at once). With --animate, a GIF over the motion."""
+    with errors_to_status():
+        from .analysis import load
+        from .report.drawing import draw as draw_linkage
 
         model, motion = load(linkage, motion)
-        table = read_export(export, model, columns, unit, time_column)
-        check_times(table, motion.grid)
-        result = analyse(model, motion, at=table.t, intervals=intervals)
-        slack = DEFAULT_SLACK if slack is None else slack
-        matches = classify(result, table, slack)
-        if fmt == "csv":
-            sys.stdout.write(reconciliation.to_csv(result, table))
-        else:
-            reconciliation.render(result, table, matches, slack)
+        draw_linkage(model, motion, at=at, output=output, animate=animate, steps=steps,
+                     frames=frames, branch=parse_branch(branch))
 
 
 EPILOG_BRANCHES = """\b

@@ -32,6 +32,7 @@ class Request:
     display: Display = field(default_factory=Display)
     quiet: bool = False
     points: tuple = ()
+    links: bool = False
     output: str | None = None
     motion: str | None = None
     strict_limits: bool = False
@@ -61,7 +62,34 @@ def _prepare(request: Request):
             raise InputError("--output is the linkage file itself; give another file name",
                              file=request.output)
     linkage, motion = load(path, request.motion)
+    warn_radian_inputs(linkage, motion)
     return linkage, motion
+
+
+def warn_radian_inputs(linkage, motion) -> None:
+    """One warning on stderr when a file with ``units: {angle: deg}`` drives an angle with
+    an expression written like radians (:func:`kinacc.input.units.looks_like_radians`): in
+    such a file ``2*pi*t`` is 6.28 deg/s, not one turn per second."""
+    import math
+
+    from ..input.units import looks_like_radians
+
+    suspects = [(linkage.pairs[i].name, scaled.expression.source)
+                for i, scaled in sorted(motion.inputs.items())
+                if linkage.pairs[i].is_angular and scaled.factor == math.pi / 180.0
+                and looks_like_radians(scaled.expression.source)]
+    if not suspects:
+        return
+    line = motion.lines.get("motion.inputs")
+    where = f"{linkage.source}:{line}" if line else linkage.source
+    def short(text):
+        return text if len(text) <= 40 else text[:39] + "…"
+
+    shown = ", ".join(f"{name}: {short(source)}" for name, source in suspects)
+    first = short(suspects[0][1])
+    print(f"kinacc: warning: {where}: angles in this file are in deg, but input {shown} uses pi "
+          f"as radians do ({first} is read in deg); write '{first} rad' if radians are meant, "
+          f"or the angle in deg (360*t is one turn a second)", file=sys.stderr)
 
 
 def _located(function, path):
@@ -146,7 +174,7 @@ def _warn_switches(result) -> None:
         print(f"kinacc: warning: at t ≈ {switch.t:.6g} s: {switch.message()}", file=sys.stderr)
 
 
-def _emit(request: Request, result, tables, points=()) -> None:
+def _emit(request: Request, result, tables, points=(), links=False) -> None:
     """Write ``result`` (a Result, or an iterator of pieces for JSON/CSV) to stdout, or
     atomically to ``--output``."""
     from . import export
@@ -154,7 +182,7 @@ def _emit(request: Request, result, tables, points=()) -> None:
     def write(handle):
         if request.fmt == "json":
             pieces = [result] if hasattr(result, "t") else result
-            export.write_json(pieces, handle, points)
+            export.write_json(pieces, handle, points, links)
         elif request.fmt == "csv":
             pieces = [result] if hasattr(result, "t") else result
             export.write_csv(pieces, handle)
@@ -203,6 +231,9 @@ def solve(request: Request) -> None:
     """``kinacc solve``: pair positions, velocities, accelerations, and ``--points``."""
     linkage, motion = _prepare(request)
     specs = ()
+    if request.links and request.fmt == "csv":
+        raise InputError("--links is not part of the CSV contract (one row per sample and pair); "
+                         "use --format json or table")
     if request.points:
         if request.fmt == "csv":
             raise InputError("--points is not part of the CSV contract (one row per sample and "
@@ -222,6 +253,6 @@ def solve(request: Request) -> None:
     def tables():
         from .table import solve_tables
 
-        return solve_tables(result, request.display, motion, specs)
+        return solve_tables(result, request.display, motion, specs, request.links)
 
-    _emit(request, result, tables, specs)
+    _emit(request, result, tables, specs, request.links)

@@ -20,6 +20,7 @@ EXPLANATION = ("|α#| = √(α² + |E|²): Adams differentiates ω s in the grou
 SUMMARY_NOTE = (f"samples > {verdict.DIFFERENCE_SHARE:.0%}: share of the grid where |α#| − |α| > "
                 f"{verdict.DIFFERENCE_SHARE:.0%} of |α|.")
 POINTS_NOTE = "Point accelerations are convention-free: Adams-style post-processing gives these same values."
+LINKS_NOTE = "Link states are convention-free: ω and α = dω/dt of each link in the ground frame."
 TABLE_WIDTH = 100
 
 
@@ -35,6 +36,39 @@ def _table(title: str):
 
     return Table(title=_escape(title), title_justify="left", box=box.SIMPLE_HEAD,
                  show_edge=False, pad_edge=False, collapse_padding=True)
+
+
+def _headed(table, lines):
+    """``table`` with ``lines`` between its title and its header (the driven inputs), printed
+    at the console's width (a rich title would wrap at the table's)."""
+    if not lines:
+        return table
+    from rich.console import Group
+    from rich.text import Text
+
+    title, table.title = table.title, None
+    return Group(Text.from_markup(title), _note(*lines), table)
+
+
+def input_lines(result: Result, motion, k: int | None = None) -> list:
+    """The driven inputs as the file writes them, each with its unit: ``inputs: O2 = 360*t deg``
+    and, at sample ``k``, its value and rate there in that unit (``= 126 deg, 360 deg/s``), so
+    that a deg file's ``10*t`` is seen to be 10 deg/s, not 10 rad/s."""
+    if motion is None or not motion.inputs:
+        return []
+    u = result.linkage.length_unit
+    parts = []
+    for i in sorted(motion.inputs):
+        pair, scaled = result.linkage.pairs[i], motion.inputs[i]
+        unit = _input_unit(pair, scaled.factor, u)
+        text = f"{pair.name} = {scaled.expression.source}{unit}"
+        if k is not None and unit.strip() in ("rad", "deg", u):
+            value, rate = result.q[k, i] / scaled.factor, result.qd[k, i] / scaled.factor
+            if abs(rate) <= 1e-12 * max(abs(value), 1.0):
+                rate = 0.0      # the rounding of a derivative that is zero (45*sin(pi*t) at 0.5)
+            text += f" (= {value:.6g}{unit}, {rate:.6g}{unit}/s)"
+        parts.append(text)
+    return ["inputs: " + "; ".join(parts)]
 
 
 def _note(*lines: str):
@@ -79,7 +113,7 @@ def compare_tables(result: Result, display: Display = Display()):
                           number(ax, decimals, zero), number(e, decimals, zero),
                           percent(comparison.relative_difference[k, j]),
                           reason if code != verdict.DIFFERS else "[bold]differs[/bold]")
-        tables += [table, _note(EXPLANATION)]
+        tables += [_headed(table, input_lines(result, result.motion, k)), _note(EXPLANATION)]
     return tables
 
 
@@ -113,11 +147,12 @@ def summary_tables(result: Result, display: Display = Display()):
         table.add_row(pair.name, number(largest[j], decimals, 0.0),
                       "—" if not np.isfinite(at) else f"{at:.6g}",
                       percent(summary.share[j]), reason)
-    return [table, _note(EXPLANATION, SUMMARY_NOTE)]
+    return [_headed(table, input_lines(result, result.motion)), _note(EXPLANATION, SUMMARY_NOTE)]
 
 
 def _pose_lines(result: Result, motion, k: int) -> list:
-    """What the solution satisfies at sample k: the prescribed pose or the driven pairs."""
+    """What the solution satisfies at sample k: the prescribed pose (the driven inputs are in
+    the table's header, :func:`input_lines`), and the closure residual."""
     if motion is None:
         return []
     lines = []
@@ -129,11 +164,6 @@ def _pose_lines(result: Result, motion, k: int) -> list:
         rows = ", ".join("[" + ", ".join(f"{x:.6g}" for x in row) + "]" for row in R)
         lines.append(f"end-effector pose prescribed: origin ({origin}) {u}")
         lines.append(f"  orientation R = [{rows}]")
-    if motion.inputs:
-        driven = ", ".join(f"{result.linkage.pairs[i].name} = {motion.inputs[i].expression.source}"
-                           f"{_input_unit(result.linkage.pairs[i], motion.inputs[i].factor, u)}"
-                           for i in sorted(motion.inputs))
-        lines.append(f"inputs: {driven}")
     lines.append(f"closure residual {result.residual[k]:.1e}, cond(J) = {result.condition[k]:.3g}")
     return lines
 
@@ -148,9 +178,11 @@ def _input_unit(pair, factor: float, length_unit: str) -> str:
     return f" {length_unit}" if factor == 1.0 else f" × {factor:.6g} {length_unit}"
 
 
-def solve_tables(result: Result, display: Display = Display(), motion=None, points=()):
+def solve_tables(result: Result, display: Display = Display(), motion=None, points=(),
+                 links=False):
     """Per reported instant: positions, velocities and accelerations of every pair, what they
-    satisfy (prescribed pose or inputs), and the named points' kinematics (``--points``)."""
+    satisfy (prescribed pose or inputs), the named points' kinematics (``--points``) and, with
+    ``links``, every link's absolute angular velocity and acceleration (``--links``)."""
     linkage = result.linkage
     angular = _pair_arrays(result)
     factor = np.where(angular, display.angle_factor, 1.0)                   # (n,)
@@ -173,6 +205,7 @@ def solve_tables(result: Result, display: Display = Display(), motion=None, poin
 
     driven = set(motion.inputs) if motion is not None else set()
     motions = _point_motions(result, points)
+    states = _link_motions(result) if links else []
     tables = []
     for k, t in enumerate(result.t):
         table = _table(f"{linkage.name} — t = {t:.6g} s")
@@ -189,13 +222,50 @@ def solve_tables(result: Result, display: Display = Display(), motion=None, poin
                 text = number(values[k, j], decimals[name, kind])
                 cells.append(f"{text} {unit(kind, order)}" if mixed else text)
             table.add_row(pair.name, pair.kind + (" input" if j in driven else ""), *cells)
-        tables.append(table)
+        tables.append(_headed(table, input_lines(result, motion, k)))
         lines = _pose_lines(result, motion, k)
         if lines:
             tables.append(_note(*lines))
         if motions:
             tables += _points_table(result, motions, k)
+        if states:
+            tables += _links_table(result, states, display, k)
     return tables
+
+
+def _link_motions(result):
+    from ..derive.links import link_motions
+
+    return link_motions(result)
+
+
+def _links_table(result: Result, states, display: Display, k: int):
+    """Absolute angular velocity and acceleration of every moving link at sample k, and its
+    frame origin's velocity and acceleration (ground frame)."""
+    u = result.linkage.length_unit
+    f = display.angle_factor
+    a = display.angle_unit
+    table = _table(f"{result.linkage.name} — links at t = {result.t[k]:.6g} s (absolute, ground "
+                   "frame)")
+    table.add_column("link")
+    table.add_column("quantity")
+    for header in ("x", "y", "z", "magnitude"):
+        table.add_column(header, justify="right")
+    for state in states:
+        if state.link == result.linkage.fixed:
+            continue
+        rows = (("ω", f * state.angular_velocity, f"{a}/s"),
+                ("α", f * state.angular_acceleration, f"{a}/s²"),
+                ("origin velocity", state.origin.velocity, f"{u}/s"),
+                ("origin acceleration", state.origin.acceleration, f"{u}/s²"))
+        for i, (what, values, unit) in enumerate(rows):
+            v = values[k]
+            largest = float(np.max(np.abs(values), initial=0.0))
+            d = decimals_for(largest)
+            zero = 1e-12 * largest
+            table.add_row(_escape(state.link) if i == 0 else "", _escape(f"{what} [{unit}]"),
+                          *(number(x, d, zero) for x in v), number(float(np.linalg.norm(v)), d, zero))
+    return [table, _note(LINKS_NOTE)]
 
 
 def _point_motions(result, points):
@@ -233,23 +303,68 @@ def _broken_pipe():
     raise BrokenPipeError
 
 
-def render(tables, file=None) -> None:
-    """Print tables with rich to ``file`` (stdout by default), at most 100 columns wide."""
+#: Console width when output is neither a terminal nor sized by ``COLUMNS``: wide enough that
+#: nothing kinacc prints wraps (a pipe or a file gets each line whole).
+UNWRAPPED = 1000
+
+
+def table_width(file) -> int:
+    """Columns tables are laid out in: ``COLUMNS`` if set (a positive integer), else the
+    terminal's width when ``file`` is a terminal, else :data:`UNWRAPPED` (no hard wrap in a
+    pipe or a file)."""
+    import os
     import shutil
 
-    from rich.console import Console
+    columns = os.environ.get("COLUMNS", "").strip()
+    if columns.isdigit() and int(columns) > 0:
+        return int(columns)
+    if _is_terminal(file):
+        return shutil.get_terminal_size((TABLE_WIDTH, 24)).columns
+    return UNWRAPPED
+
+
+def _is_terminal(file) -> bool:
+    try:
+        return bool(file.isatty())
+    except (AttributeError, ValueError):
+        return False
+
+
+def render(tables, file=None, spaced: bool = True) -> None:
+    """Print tables with rich to ``file`` (stdout by default), :func:`table_width` wide;
+    ``spaced``: a blank line after every item but a table or the last.
+
+    To a terminal rich writes directly (with its styles); anywhere else each item is laid out
+    as plain text and written with the trailing spaces of rich's padding removed, one item at
+    a time.
+    """
+    import io
+    import sys
+
+    from rich.console import Console, Group
     from rich.table import Table
 
-    width = min(shutil.get_terminal_size((TABLE_WIDTH, 24)).columns, TABLE_WIDTH)
-    console = Console(file=file, width=width, highlight=False)
+    file = sys.stdout if file is None else file
+    width = table_width(file)
+    terminal = _is_terminal(file)
+    console = Console(file=file if terminal else io.StringIO(), width=width, highlight=False,
+                      force_terminal=terminal or None)
     # a closed pipe (``kinacc solve … | head``) is the reader's choice, not a failure: rich
     # would exit 1; raise it for the CLI edge, which exits 0 as for JSON and CSV
     console.on_broken_pipe = _broken_pipe
     items = list(tables)
     for index, item in enumerate(items):
         console.print(item)
-        if not isinstance(item, Table) and index < len(items) - 1:
+        if spaced and not isinstance(item, (Table, Group)) and index < len(items) - 1:
             console.print()
+        if not terminal:
+            text = console.file.getvalue()
+            console.file.seek(0)
+            console.file.truncate()
+            try:
+                file.write("\n".join(line.rstrip() for line in text.split("\n")))
+            except BrokenPipeError:
+                _broken_pipe()
 
 
 def branch_table(listing: dict):
