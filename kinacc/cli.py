@@ -17,8 +17,10 @@ from .input.limits import MAX_INTERVALS, check_intervals  # noqa: E402  (light: 
 
 EPILOG_SOLVE = """\b
 Examples:
+  kinacc solve fanuc
   kinacc solve fanuc --at 3.6
   kinacc solve fanuc --at 3.6 --points O3,O6 --scale 1e-3
+  kinacc solve four-bar --intervals 8 --per-instant
   kinacc solve linkages/fanuc-200ib.yaml --format csv > fanuc.csv
   kinacc solve four-bar --at 0 --at 0.35 --format json
   kinacc solve four-bar --plot four-bar.pdf --angle-unit deg
@@ -171,15 +173,18 @@ def main():
               help="Also report the acceleration of points: O3 is the origin of link 3's frame, "
                    "O6+[0,0,80] a point of link 6 in its frame's coordinates, TCP the tool "
                    "frame's origin; comma-separated, repeatable. Table and JSON.")
+@click.option("--per-instant", "per_instant", is_flag=True,
+              help="Without --at, a table per grid instant instead of the summary per pair "
+                   "(range, peak |velocity|, peak |α|).")
 def solve(linkage, at, fmt, intervals, output, branch, allow_switch, plot, angle_unit, scale,
-          quiet, points):
+          quiet, points, per_instant):
     """Full analysis of a linkage + motion file: pair positions, velocities, accelerations."""
     with errors_to_status():
         from .report import run
 
         run.solve(_request(linkage, at, fmt, intervals, branch, plot, angle_unit, scale, quiet,
                            points=tuple(points), allow_branch_switch=allow_switch,
-                           output=output))
+                           output=output, per_instant=per_instant))
 
 
 @main.command(epilog=EPILOG_COMPARE)

@@ -1,7 +1,7 @@
 """The JSON text itself (``cli.md``; README "JSON is streamed one sample per line").
 
 The writer fills a per-linkage template instead of running ``json.dumps`` on every sample's
-dict (:func:`kinacc.report.export._sample_lines`, for speed). These tests hold it to the text
+dict (:func:`kinacc.report.export._sample_blocks`, for speed). These tests hold it to the text
 json gives: the header line, then for each sample exactly ``json.dumps`` of its dict
 (:func:`kinacc.report.export._samples`), ``",\\n"`` between samples, then the closing line. Any
 change of key order, spacing, number formatting or escaping fails them.
@@ -24,12 +24,19 @@ from kinacc.input.loader import load
 from kinacc.report import export
 
 
-def reference_text(result, points=()) -> str:
-    """The document as json.dumps writes it, one sample per line (the format's definition)."""
+def reference_text(result, points=(), verdicts=False) -> str:
+    """The document as json.dumps writes it, one sample per line (the format's definition);
+    with ``verdicts``, compare's (each joint's verdict, then the summary)."""
+    from kinacc.derive import verdict
+
+    comparison = verdict.compare(result) if verdicts else None
     head = json.dumps(export._header(result.linkage))[:-1] + ', "samples": ['
-    lines = [json.dumps(sample) for sample in export._samples(result, points)]
-    tail = '], "branch_switches": ' + json.dumps(export._switches(result)) + "}"
-    return head + "\n" + ",\n".join(lines) + "\n" + tail + "\n"
+    lines = [json.dumps(sample) for sample in export._samples(result, points, comparison)]
+    tail = '], "branch_switches": ' + json.dumps(export._switches(result))
+    if verdicts:
+        summary = export._summary_dict(verdict.summarise(comparison), result.linkage.pairs)
+        tail += ', "summary": ' + json.dumps(summary)
+    return head + "\n" + ",\n".join(lines) + "\n" + tail + "}\n"
 
 
 @pytest.mark.parametrize("stem", sorted(shipped()))
@@ -115,7 +122,8 @@ def test_cli_json_is_the_reference_text(command):
     linkage, motion = load(resolve("four-bar"))
     out = CliRunner().invoke(main, [command, "four-bar", "--format", "json", "--intervals", "40"])
     assert out.exit_code == 0, out.output
-    assert out.stdout == reference_text(analyse(linkage, motion, intervals=40))
+    assert out.stdout == reference_text(analyse(linkage, motion, intervals=40),
+                                        verdicts=command == "compare")
 
 
 class _Switch:
@@ -140,7 +148,7 @@ def test_text_blocks_join_into_the_same_document(small, monkeypatch):
     """Samples are turned into text TEXT_BLOCK at a time; the blocks' seams are invisible."""
     whole = export.to_json(small)
     monkeypatch.setattr(export, "TEXT_BLOCK", 3)  # 4 samples: a block of 3, then of 1
-    assert [len(b) for b in export._sample_blocks(small)] == [3, 1]
+    assert [b.count(",\n") for b in export._sample_blocks(small)] == [3, 1]
     assert export.to_json(small) == whole == reference_text(small)
 
 

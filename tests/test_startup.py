@@ -60,11 +60,26 @@ def test_plot_brings_matplotlib(tmp_path):
                                     "--plot", str(tmp_path / "f.png"), "--quiet")
 
 
-@pytest.mark.parametrize("args", [("compare", "fanuc", "--format", "json"),
+@pytest.mark.parametrize("args", [("solve", "fanuc", "--format", "json"),
                                   ("solve", "four-bar", "--format", "csv", "--at", "0.35"),
                                   ("solve", "puma", "--format", "json", "--points", "O3", "--at", "1")])
 def test_json_and_csv_runs_skip_the_table_modules_pathlib_json_and_unicodedata(args):
     assert imported(*args, among=LAZY) == set()
+
+
+@pytest.mark.parametrize("fmt", ["json", "csv"])
+def test_compare_json_and_csv_need_only_the_verdicts(fmt):
+    """compare's JSON and CSV carry the verdicts (kinacc.derive.verdict), nothing else of
+    the table's modules; a short run leaves orjson (and the json package it loads) alone."""
+    assert imported("compare", "fanuc", "--format", fmt,
+                    among=LAZY + ("orjson",)) == {"kinacc.derive.verdict"}
+
+
+def test_a_long_run_brings_orjson():
+    """Past kinacc.report.number_text.SMALL numbers the writer uses orjson (so the test above
+    can fail)."""
+    assert "orjson" in imported("solve", "four-bar", "--format", "csv", "--intervals", "3000",
+                                among=("orjson",))
 
 
 def test_a_table_run_imports_the_table_modules():

@@ -44,6 +44,12 @@ _TEXT = {
     DIFFERS: "differs",
 }
 
+#: The reason codes' names in JSON and CSV (``compare``), indexed by code.
+CODE_NAMES = ("prismatic", "fixed_link", "schoenflies", "no_rate", "parent_still",
+              "child_still", "parallel", "differs")
+#: The name of the summary's code -1 (agrees everywhere, for different reasons).
+AGREES_NAME = "agrees"
+
 #: A rate is zero when below this fraction of the largest angular rate at that instant (pair
 #: rates or link angular velocities). Rates are solved from linear systems of condition
 #: ≤ 1e8 (:class:`kinacc.solve.tolerances.Tolerances`), typically ≤ 1e3, so a rate that is zero in
@@ -192,13 +198,15 @@ class Summary:
     largest : ndarray, shape (n,)
         ``max_t |(|α#| − |α|)|`` (0 where it is rounding everywhere).
     at : ndarray, shape (n,)
-        The instant of the largest (NaN where ``largest`` is 0).
+        The instant of the largest (NaN where ``largest`` is 0); the first such instant.
     share : ndarray, shape (n,)
         Fraction of the samples where the two differ by more than :data:`DIFFERENCE_SHARE`.
     reason : ndarray of int, shape (n,)
         The reason code shared by every sample, or :data:`DIFFERS` if the pair differs at some
         sample, or -1 if it agrees everywhere for different reasons.
     samples : int
+    start, stop : float
+        The first and last instant (NaN without samples).
     """
 
     largest: np.ndarray
@@ -206,20 +214,71 @@ class Summary:
     share: np.ndarray
     reason: np.ndarray
     samples: int
+    start: float = float("nan")
+    stop: float = float("nan")
+
+
+def _gap(comparison: Comparison) -> np.ndarray:
+    """``|(|α#| − |α|)|`` where it is above rounding, else 0; shape (N, n)."""
+    return np.where(comparison.significant, np.abs(comparison.excess), 0.0)
 
 
 def summarise(comparison: Comparison) -> Summary:
     """Summary of a comparison over all its samples (:class:`Summary`)."""
-    size = np.where(comparison.significant, np.abs(comparison.excess), 0.0)
-    worst = np.argmax(size, axis=0)
-    largest = size[worst, np.arange(size.shape[1])]
-    at = np.where(largest > 0, comparison.t[worst], np.nan)
-    share = np.mean(comparison.differs_by_share, axis=0)
-    code = comparison.reason
-    same = np.all(code == code[:1], axis=0)
-    any_differs = np.any(code == DIFFERS, axis=0)
-    reason = np.where(same, code[0], np.where(any_differs, DIFFERS, -1))
-    return Summary(largest, at, share, reason, len(comparison.t))
+    running = RunningSummary()
+    running.add(comparison)
+    return running.summary()
+
+
+class RunningSummary:
+    """:class:`Summary` of consecutive pieces of one motion, added one after the other
+    (:func:`kinacc.analysis.analyse_chunks`), in memory of one piece: running maxima with
+    their first instants, counts, and the reason codes seen. :meth:`summary` is the summary of
+    the pieces joined, number for number (``tests/test_verdict.py``).
+    """
+
+    def __init__(self):
+        self.samples = 0
+        self.start = self.stop = float("nan")
+        self.largest = self.at = self.count = self.first = self.same = self.differs = None
+
+    def add(self, comparison: Comparison) -> None:
+        N = len(comparison.t)
+        if N == 0:
+            return
+        size = _gap(comparison)
+        worst = np.argmax(size, axis=0)                      # first largest in this piece
+        largest = size[worst, np.arange(size.shape[1])]
+        code = comparison.reason
+        same = np.all(code == code[:1], axis=0)
+        differs = np.any(code == DIFFERS, axis=0)
+        count = np.count_nonzero(comparison.differs_by_share, axis=0)
+        if self.largest is None:
+            self.largest, self.at = largest, comparison.t[worst]
+            self.first, self.same, self.differs, self.count = code[0], same, differs, count
+            self.start = float(comparison.t[0])
+        else:
+            later = largest > self.largest                   # ties keep the earlier instant
+            self.largest = np.where(later, largest, self.largest)
+            self.at = np.where(later, comparison.t[worst], self.at)
+            self.same = self.same & same & (code[0] == self.first)
+            self.differs = self.differs | differs
+            self.count = self.count + count
+        self.stop = float(comparison.t[-1])
+        self.samples += N
+
+    def summary(self) -> Summary:
+        if self.largest is None:
+            raise ValueError("no samples to summarise")
+        at = np.where(self.largest > 0, self.at, np.nan)
+        share = self.count / self.samples
+        reason = np.where(self.same, self.first, np.where(self.differs, DIFFERS, -1))
+        return Summary(self.largest, at, share, reason, self.samples, self.start, self.stop)
+
+
+def code_name(code: int) -> str:
+    """The name of a reason code in JSON and CSV (:data:`CODE_NAMES`; -1 is ``"agrees"``)."""
+    return AGREES_NAME if code == -1 else CODE_NAMES[int(code)]
 
 
 def reason_text(code: int, pair) -> str:

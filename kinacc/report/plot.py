@@ -109,7 +109,7 @@ def _unit(display: Display, scale: float) -> str:
     return f"{power_label(scale)}{display.angle_unit}/s²"
 
 
-def compare_figure(history, marks=None, display: Display = Display()):
+def compare_figure(history, marks=None, display: Display = Display(), summary=None):
     """One panel per pair: relative α(t), Adams-style |α#|(t) and |α|(t), the gap between the
     last two shaded (it is ``√(α² + |E|²) − |α|``), the ``--at`` instants marked.
 
@@ -119,12 +119,15 @@ def compare_figure(history, marks=None, display: Display = Display()):
         The whole motion (the grid).
     marks : Result, optional
         The reported instants, drawn as markers.
+    summary : kinacc.derive.verdict.Summary, optional
+        Of the whole motion, when ``history`` is decimated (:mod:`kinacc.report.history`).
     """
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
     comparison = verdict.compare(history)
-    summary = verdict.summarise(comparison)
+    if summary is None:
+        summary = verdict.summarise(comparison)
     pairs = history.linkage.pairs
     f = display.angle_factor
     scale = display.acceleration_scale(f * comparison.adams)
@@ -202,7 +205,7 @@ def _empty(ax, pair, text: str) -> None:
     ax.set_yticks([])
 
 
-def components_figure(history, marks=None, display: Display = Display()):
+def components_figure(history, marks=None, display: Display = Display(), summary=None):
     """One panel per pair: ``α#`` decomposed in a frame aligned with the pair axis and fixed in
     the parent link (:func:`kinacc.derive.verdict.axis_frame_components`): the axial component
     ``α#·s`` (= α) and the perpendicular ones ``E·x``, ``E·y``, with ``|E|``."""
@@ -210,7 +213,8 @@ def components_figure(history, marks=None, display: Display = Display()):
 
     components = verdict.axis_frame_components(history)                  # (N, n, 3)
     comparison = verdict.compare(history)
-    summary = verdict.summarise(comparison)
+    if summary is None:
+        summary = verdict.summarise(comparison)
     pairs = history.linkage.pairs
     f = display.angle_factor
     scale = display.acceleration_scale(f * components)

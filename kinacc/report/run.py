@@ -33,6 +33,7 @@ class Request:
     quiet: bool = False
     points: tuple = ()
     output: str | None = None
+    per_instant: bool = False
 
 
 def _prepare(request: Request):
@@ -72,37 +73,86 @@ def _located(function, path):
         raise
 
 
-def _analyse(request: Request, linkage, motion, want_history: bool, stream: bool = False):
-    """The reported result and, for figures, the whole-motion history (the same if no --at).
-
-    With ``stream`` (JSON or CSV, no figure) the result is an iterator of consecutive pieces
-    (:func:`kinacc.analysis.analyse_chunks`) whose rates are computed as they are written.
-    """
+def _analyse(request: Request, linkage, motion, at=None):
+    """The result at ``at`` (default: the grid), whole: for tables of instants."""
     from ..analysis import analyse
     from .progress import progress_for
 
     progress = progress_for(f"{linkage.name}: following the motion", request.quiet)
     try:
-        at = list(request.at) if request.at else None
-        options = dict(intervals=request.intervals, branch=request.branch, progress=progress,
-                       allow_branch_switch=request.allow_branch_switch)
-        if stream:
-            from ..analysis import analyse_chunks
-
-            pieces = _located(lambda: analyse_chunks(linkage, motion, at=at, **options),
-                              linkage.source)
-            first = next(pieces)
-            _warn_switches(first)
-            return itertools.chain([first], pieces), None
-        result = _located(lambda: analyse(linkage, motion, at=at, **options), linkage.source)
-        history = result
-        if want_history and at is not None:
-            history = analyse(linkage, motion, **options)
+        result = _located(lambda: analyse(linkage, motion, at=at, **_options(request, progress)),
+                          linkage.source)
     finally:
         if progress is not None:
             progress.close()
     _warn_switches(result)
-    return result, history
+    return result
+
+
+def _options(request: Request, progress=None) -> dict:
+    return {"intervals": request.intervals, "branch": request.branch, "progress": progress,
+            "allow_branch_switch": request.allow_branch_switch}
+
+
+def _pieces(request: Request, linkage, motion, at=None):
+    """The analysis in consecutive pieces (:func:`kinacc.analysis.analyse_chunks`), the first
+    computed (so that its errors come before any output); an iterator with ``samples``."""
+    from ..analysis import Pieces, analyse_chunks
+    from .progress import progress_for
+
+    progress = progress_for(f"{linkage.name}: following the motion", request.quiet)
+    try:
+        pieces = _located(lambda: analyse_chunks(linkage, motion, at=at,
+                                                 **_options(request, progress)), linkage.source)
+        first = next(pieces)
+    finally:
+        if progress is not None:
+            progress.close()
+    _warn_switches(first)
+    return Pieces(itertools.chain([first], pieces), pieces.samples)
+
+
+@frozen
+class Walk:
+    """What one pass over the grid gathered (:func:`_walk`); None where not asked for."""
+
+    summary: object = None   # kinacc.derive.verdict.Summary
+    peaks: object = None     # kinacc.derive.peaks.Peaks
+    history: object = None   # Result: the decimated history for figures (kinacc.report.history)
+    linkage: object = None
+
+
+def _walk(request: Request, linkage, motion, summary=False, peaks=False, history=None) -> Walk:
+    """One pass over the motion's grid, piece by piece, keeping only what is asked: the
+    whole-motion comparison ``summary``, the pairs' ``peaks``, and a ``history`` for figures
+    (``"solve"``, ``"compare"`` or ``"components"``, :class:`kinacc.report.history.History`).
+    Memory: one piece and the position stage's pair variables, whatever the grid's length."""
+    pieces = _pieces(request, linkage, motion)
+    running = running_peaks = kept = None
+    if summary or history in ("compare", "components"):
+        from ..derive import verdict
+
+        running = verdict.RunningSummary()
+    if peaks:
+        from ..derive.peaks import RunningPeaks
+
+        running_peaks = RunningPeaks()
+    if history:
+        from .history import History
+
+        kept = History(pieces.samples, components=history == "components")
+    for piece in pieces:
+        comparison = None
+        if running is not None:
+            comparison = verdict.compare(piece)
+            running.add(comparison)
+        if running_peaks is not None:
+            running_peaks.add(piece)
+        if kept is not None:
+            kept.add(piece, comparison)
+    return Walk(summary=running.summary() if running is not None else None,
+                peaks=running_peaks.peaks() if running_peaks is not None else None,
+                history=kept.result() if kept is not None else None, linkage=linkage)
 
 
 def _warn_switches(result) -> None:
@@ -110,7 +160,7 @@ def _warn_switches(result) -> None:
         print(f"kinacc: warning: at t ≈ {switch.t:.6g} s: {switch.message()}", file=sys.stderr)
 
 
-def _emit(request: Request, result, tables, points=()) -> None:
+def _emit(request: Request, result, tables, points=(), verdicts=False) -> None:
     """Write ``result`` (a Result, or an iterator of pieces for JSON/CSV) to stdout, or
     atomically to ``--output``."""
     from . import export
@@ -118,10 +168,10 @@ def _emit(request: Request, result, tables, points=()) -> None:
     def write(handle):
         if request.fmt == "json":
             pieces = [result] if hasattr(result, "t") else result
-            export.write_json(pieces, handle, points)
+            export.write_json(pieces, handle, points, verdicts)
         elif request.fmt == "csv":
             pieces = [result] if hasattr(result, "t") else result
-            export.write_csv(pieces, handle)
+            export.write_csv(pieces, handle, verdicts)
         else:
             from .table import render
 
@@ -136,34 +186,50 @@ def _emit(request: Request, result, tables, points=()) -> None:
 
 
 def compare(request: Request) -> None:
-    """``kinacc compare``: per-instant tables with ``--at``, else the whole-motion summary."""
+    """``kinacc compare``: per-instant tables with ``--at``, else the whole-motion summary;
+    JSON and CSV with each sample's verdicts (and JSON with the summary), streamed.
+
+    Figures and the summary are gathered in one pass over the grid (:func:`_walk`), decimated
+    for the figures; with ``--at`` or JSON/CSV output the reported samples are a second pass."""
     linkage, motion = _prepare(request)
-    want_history = bool(request.plot or request.plot_components)
-    stream = request.fmt != "table" and not want_history
-    result, history = _analyse(request, linkage, motion, want_history, stream)
-    marks = result if request.at else None
-    if want_history:
+    at = list(request.at) if request.at else None
+    figures = "components" if request.plot_components else ("compare" if request.plot else None)
+    walk = result = None
+    if figures or (request.fmt == "table" and at is None):
+        walk = _walk(request, linkage, motion, summary=True, history=figures)
+    if at and (figures or request.fmt == "table"):
+        result = _analyse(request, linkage, motion, at)
+    if figures:
         from .plot import compare_figure, components_figure, save
 
+        marks = result
         if request.plot:
-            save(compare_figure(history, marks, request.display), request.plot)
+            save(compare_figure(walk.history, marks, request.display, walk.summary), request.plot)
         if request.plot_components:
-            save(components_figure(history, marks, request.display), request.plot_components)
+            save(components_figure(walk.history, marks, request.display, walk.summary),
+                 request.plot_components)
+    if request.fmt != "table":
+        _emit(request, _pieces(request, linkage, motion, at), None, verdicts=True)
+        return
 
     def with_adams_functions():  # tables only: JSON and CSV runs import neither it nor rich
         from rich.text import Text
 
         from .adams_functions import lines
-        from .table import compare_tables, summary_tables
+        from .table import compare_tables, summary_table
 
-        tables = compare_tables if request.at else summary_tables
-        return tables(result, request.display) + [Text("\n".join(lines(result.linkage)))]
+        tables = (compare_tables(result, request.display) if at else
+                  summary_table(linkage, walk.summary, request.display))
+        return tables + [Text("\n".join(lines(linkage)))]
 
     _emit(request, result, with_adams_functions)
 
 
 def solve(request: Request) -> None:
-    """``kinacc solve``: pair positions, velocities, accelerations, and ``--points``."""
+    """``kinacc solve``: pair positions, velocities, accelerations, and ``--points``.
+
+    Without ``--at`` the table is a summary per pair over the motion (:mod:`kinacc.derive.peaks`)
+    unless ``--per-instant``; JSON and CSV hold every sample, streamed."""
     linkage, motion = _prepare(request)
     specs = ()
     if request.points:
@@ -173,17 +239,32 @@ def solve(request: Request) -> None:
         from ..derive.points import parse_points
 
         specs = parse_points(request.points, linkage)
-    stream = request.fmt != "table" and not request.plot
-    result, history = _analyse(request, linkage, motion, bool(request.plot), stream)
+    at = list(request.at) if request.at else None
+    summary = request.fmt == "table" and at is None and not request.per_instant
+    walk = None
+    if request.plot or summary:
+        walk = _walk(request, linkage, motion, peaks=summary,
+                     history="solve" if request.plot else None)
+    result = None
+    if request.fmt == "table" and not summary:
+        result = _analyse(request, linkage, motion, at)
     if request.plot:
         from .plot import save, solve_figure
 
-        save(solve_figure(history, result if request.at else None, request.display,
-                          inputs=tuple(motion.inputs)), request.plot)
+        marks = None
+        if at:
+            marks = result if result is not None else _analyse(request, linkage, motion, at)
+        save(solve_figure(walk.history, marks, request.display, inputs=tuple(motion.inputs)),
+             request.plot)
+    if request.fmt != "table":
+        _emit(request, _pieces(request, linkage, motion, at), None, specs)
+        return
 
     def tables():
-        from .table import solve_tables
+        from .table import peaks_table, solve_tables
 
+        if summary:
+            return peaks_table(linkage, walk.peaks, request.display, motion, bool(specs))
         return solve_tables(result, request.display, motion, specs)
 
     _emit(request, result, tables, specs)

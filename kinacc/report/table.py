@@ -84,24 +84,27 @@ def compare_tables(result: Result, display: Display = Display()):
 
 
 def summary_tables(result: Result, display: Display = Display()):
-    """The comparison over the whole motion: per pair the largest |(|α#| − |α|)|, its instant,
-    the share of samples where the two differ by more than 1 %, and the verdict."""
-    comparison = verdict.compare(result)
-    summary = verdict.summarise(comparison)
+    """The comparison over the whole motion of ``result`` (:func:`summary_table`)."""
+    return summary_table(result.linkage, verdict.summarise(verdict.compare(result)), display)
+
+
+def summary_table(linkage, summary, display: Display = Display()):
+    """The comparison over a whole motion (:class:`kinacc.derive.verdict.Summary`, streamed
+    by ``compare``): per pair the largest |(|α#| − |α|)|, its instant, the share of samples
+    where the two differ by more than 1 %, and the verdict."""
     f = display.angle_factor
     scale = display.acceleration_scale(f * summary.largest)
     unit = f"{power_label(scale)}{display.unit(True, '', 2)}"
     largest = f * summary.largest / scale
     decimals = decimals_for(float(np.max(largest, initial=0.0)))
-    t = result.t
-    table = _table(f"{result.linkage.name} — relative α vs Adams-style |α#| over "
-                   f"{summary.samples} samples, t = {t[0]:.6g} … {t[-1]:.6g} s")
+    table = _table(f"{linkage.name} — relative α vs Adams-style |α#| over "
+                   f"{summary.samples} samples, t = {summary.start:.6g} … {summary.stop:.6g} s")
     table.add_column("pair")
     table.add_column(_escape(f"largest |α#| − |α| [{unit}]"), justify="right")
     table.add_column(_escape("at t [s]"), justify="right")
     table.add_column(f"samples > {verdict.DIFFERENCE_SHARE:.0%}", justify="right")
     table.add_column("verdict")
-    for j, pair in enumerate(result.linkage.pairs):
+    for j, pair in enumerate(linkage.pairs):
         code = summary.reason[j]
         reason = verdict.reason_text(code, pair)
         if code == verdict.DIFFERS:
@@ -114,6 +117,60 @@ def summary_tables(result: Result, display: Display = Display()):
                       "—" if not np.isfinite(at) else f"{at:.6g}",
                       percent(summary.share[j]), reason)
     return [table, _note(EXPLANATION, SUMMARY_NOTE)]
+
+
+PEAKS_HINT = ("Tables at instants: --at T (repeatable) or --per-instant; every sample: "
+              "--format csv|json.")
+
+
+def peaks_table(linkage, peaks, display: Display = Display(), motion=None, points=False):
+    """``solve`` without ``--at``: per pair over the motion (:class:`kinacc.derive.peaks.Peaks`)
+    the range of its position, its peak |velocity| and peak |α| with their instants, then
+    the inputs and a hint to the per-instant tables and the machine formats."""
+    angular = np.array([p.is_angular for p in linkage.pairs])
+    factor = np.where(angular, display.angle_factor, 1.0)
+    low, high = peaks.low * factor, peaks.high * factor
+    speed, acceleration = peaks.speed * factor, peaks.acceleration * factor
+    scales = {kind: display.acceleration_scale(acceleration[angular == kind])
+              if np.any(angular == kind) else 1.0 for kind in (True, False)}
+    acceleration = acceleration / np.where(angular, scales[True], scales[False])
+    mixed = angular.any() and not angular.all()
+
+    def unit(kind, order):
+        prefix = power_label(scales[kind]) if order == 2 else ""
+        return prefix + display.unit(kind, linkage.length_unit, order)
+
+    def decimals(values, kind):
+        return decimals_for(float(np.max(np.abs(values[angular == kind]), initial=0.0)))
+
+    table = _table(f"{linkage.name} — {peaks.samples} samples, t = {peaks.start:.6g} … "
+                   f"{peaks.stop:.6g} s: range and peaks per pair")
+    kind0 = bool(angular.all()) if len(angular) else True
+    headers = [("position min", 0), ("max", 0), ("peak |velocity|", 1), ("at t [s]", None),
+               ("peak |α|", 2), ("at t [s]", None)]
+    table.add_column("pair")
+    table.add_column("type")
+    for header, order in headers:
+        if order is not None and not mixed:
+            header = f"{header} [{unit(kind0, order)}]"
+        table.add_column(_escape(header), justify="right")
+    driven = set(motion.inputs) if motion is not None else set()
+    extent = np.maximum(np.abs(low), np.abs(high))
+    places = {kind: (decimals(extent, kind), decimals(speed, kind), decimals(acceleration, kind))
+              for kind in (True, False)}
+    for j, pair in enumerate(linkage.pairs):
+        kind = bool(angular[j])
+        suffix = [f" {unit(kind, order)}" if mixed else "" for order in (0, 1, 2)]
+        d = places[kind]
+        table.add_row(pair.name, pair.kind + (" input" if j in driven else ""),
+                      f"{number(low[j], d[0])}{suffix[0]}", f"{number(high[j], d[0])}{suffix[0]}",
+                      f"{number(speed[j], d[1])}{suffix[1]}", f"{peaks.speed_at[j]:.6g}",
+                      f"{number(acceleration[j], d[2])}{suffix[2]}",
+                      f"{peaks.acceleration_at[j]:.6g}")
+    notes = [PEAKS_HINT]
+    if points:
+        notes.append("--points are reported at instants: give --at or --per-instant.")
+    return [table, _note(*notes)]
 
 
 def _pose_lines(result: Result, motion, k: int) -> list:
