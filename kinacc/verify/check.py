@@ -39,7 +39,7 @@ import math
 
 import numpy as np
 
-from ..analysis import Result, analyse, problem_for
+from ..analysis import Result, analyse, analyse_chunks, problem_for
 from ..core.errors import AnalysisError
 from ..core.record import frozen
 from ..model.linkage import Linkage
@@ -153,8 +153,14 @@ class Verification:
 
 # --------------------------------------------------------------------------- entry point
 def verify(linkage: Linkage, motion: Motion, intervals: int | None = None,
-           samples: int = DEFAULT_SAMPLES, tol: Tolerances = DEFAULT) -> Verification:
+           samples: int = DEFAULT_SAMPLES, tol: Tolerances = DEFAULT, progress=None,
+           chunk: int | None = None) -> Verification:
     """Run the analysis and check it by the independent routes of the module docstring.
+
+    The grid is analysed piece by piece (:func:`kinacc.analysis.analyse_chunks`) and only what
+    the checks need of it is kept (:class:`GridStatistics`): beyond the position stage,
+    memory does not grow with the grid. The finite differences solve 5 instants around each
+    of at most ``samples`` centres.
 
     Parameters
     ----------
@@ -164,6 +170,10 @@ def verify(linkage: Linkage, motion: Motion, intervals: int | None = None,
         Overrides the motion's number of grid intervals.
     samples : int
         Largest number of grid instants the finite differences are taken around.
+    progress : callable, optional
+        ``progress(done, total)`` as the branch is followed along the grid.
+    chunk : int, optional
+        Samples per piece of the grid (default :data:`kinacc.analysis.CHUNK`).
 
     Returns
     -------
@@ -171,30 +181,110 @@ def verify(linkage: Linkage, motion: Motion, intervals: int | None = None,
         If the analysis itself fails, a single failed check ``analysis`` naming the instant and
         the reason (an analysis that cannot be done has failed its check).
     """
+    problem = problem_for(linkage, motion)
     try:
-        result = analyse(linkage, motion, intervals=intervals, tol=tol)
+        pieces = analyse_chunks(linkage, motion, intervals=intervals, tol=tol, chunk=chunk,
+                                progress=progress)
+        grid = GridStatistics(pieces.samples, problem.column_weights(), samples)
+        for piece in pieces:
+            grid.add(piece)
     except AnalysisError as error:
         return Verification(linkage.name, (_analysis_failed("analysis", "position analysis along "
                                                             "the grid", error),))
-    steps, centers = plan(result, motion, samples)
+    steps, centers = grid.plan()
     at = (centers[:, None] + steps.h * OFFSETS[None, :]).ravel()
     try:
         stencil = analyse(linkage, motion, at=at, intervals=intervals, tol=tol)
     except AnalysisError as error:
         return Verification(linkage.name, (
-            residual_check(result, None, tol),
+            grid.residual_check(None, tol),
             _analysis_failed("off_grid", "analysis at the off-grid instants t ± h, t ± 2h", error),
-        ) + tuple(identity_checks(result)), steps)
+        ) + tuple(grid.identity_checks()), steps)
     index = np.searchsorted(stencil.t, at)
     shape = (len(centers), len(OFFSETS))
     picks = index.reshape(shape)
-    problem = problem_for(linkage, motion)
-    noise = accuracy(result, stencil, problem)
-    checks = [residual_check(result, stencil, tol)]
+    noise = accuracy(grid.residual, stencil, problem)
+    checks = [grid.residual_check(stencil, tol)]
     checks += rate_checks(stencil, picks, steps, noise, problem.column_weights())
     checks += rotation_checks(stencil, picks, steps, noise)
-    checks += identity_checks(result)
+    checks += grid.identity_checks()
     return Verification(linkage.name, tuple(checks), steps)
+
+
+class GridStatistics:
+    """What :func:`verify` needs of the whole grid, gathered piece by piece: the maxima of
+    :func:`time_scale`, the instants :func:`plan` centres the differences on, the largest
+    residual (:func:`residual_check`) and the largest errors of :func:`identity_checks` —
+    each the same number as from the pieces joined (maxima of maxima, first instants on ties).
+
+    Parameters
+    ----------
+    total : int
+        Samples of the grid.
+    weights : ndarray, shape (n,)
+        Column weights (:func:`time_scale`).
+    samples : int
+        Largest number of centres (:func:`plan`).
+    """
+
+    def __init__(self, total: int, weights, samples: int = DEFAULT_SAMPLES):
+        self.total, self.weights, self.done = total, weights, 0
+        self.pick = np.unique(np.round(np.linspace(0, total - 1, min(samples, total))).astype(int))
+        self.picked = []
+        self.start = self.stop = None
+        self.S_v = self.S_a = self.S_w = 0.0
+        self.residual, self.residual_t = -math.inf, None
+        self.S = self.terms = 0.0
+        self.identities = None     # [(value, t, where)] of the three identities, unscaled
+
+    def add(self, piece: Result) -> None:
+        N = len(piece.t)
+        if N == 0:
+            return
+        if self.start is None:
+            self.start = float(piece.t[0])
+        self.stop = float(piece.t[-1])
+        inside = self.pick[(self.pick >= self.done) & (self.pick < self.done + N)]
+        self.picked.append(piece.t[inside - self.done])
+        S_v, S_a, S_w = _rate_maxima(piece, self.weights)
+        self.S_v, self.S_a, self.S_w = max(self.S_v, S_v), max(self.S_a, S_a), max(self.S_w, S_w)
+        k = int(np.argmax(piece.residual))
+        if piece.residual[k] > self.residual:
+            self.residual, self.residual_t = float(piece.residual[k]), float(piece.t[k])
+        S, terms, raw = _identity_errors(piece)
+        self.S, self.terms = max(self.S, S), max(self.terms, terms)
+        if self.identities is None:
+            self.identities = raw
+        else:
+            self.identities = [new if new[0] > old[0] else old
+                               for old, new in zip(self.identities, raw)]
+        self.done += N
+
+    def time_scale(self) -> float:
+        """:func:`time_scale` of the grid."""
+        duration = self.stop - self.start if self.total > 1 else 1.0
+        return _tau(duration, self.S_v, self.S_a, self.S_w)
+
+    def plan(self):
+        """:func:`plan` of the grid: ``steps, centers``."""
+        tau = self.time_scale()
+        h = STEP_FRACTION * tau
+        t = np.concatenate(self.picked)
+        centers = np.unique(np.clip(t, self.start + 2 * h, self.stop - 2 * h))
+        return Steps(tau, h, len(centers), self.total), centers
+
+    def residual_check(self, stencil: Result | None, tol: Tolerances = DEFAULT) -> Check:
+        """:func:`residual_check` of the grid and the stencil."""
+        r, t = self.residual, self.residual_t
+        if stencil is not None:
+            k = int(np.argmax(stencil.residual))
+            if stencil.residual[k] > r:
+                r, t = float(stencil.residual[k]), float(stencil.t[k])
+        return _residual(r, t, tol)
+
+    def identity_checks(self) -> list:
+        """:func:`identity_checks` of the grid."""
+        return _identity_checks(self.S, self.terms, self.identities)
 
 
 #: Stencil offsets in units of h; the centre is offset 0 (index 2).
@@ -216,12 +306,20 @@ def time_scale(result: Result, weights) -> float:
         rates of R and P pairs compare.
     """
     duration = float(result.t[-1] - result.t[0]) if len(result.t) > 1 else 1.0
+    return _tau(duration, *_rate_maxima(result, weights))
+
+
+def _rate_maxima(result: Result, weights):
+    """``S_v, S_a, S_ω`` of :func:`time_scale` over the samples of ``result``."""
     S_v = float(np.max(np.abs(result.qd / weights), initial=0.0))
     S_a = float(np.max(np.abs(result.qdd / weights), initial=0.0))
     angular = [j for j, p in enumerate(result.linkage.pairs) if p.is_angular]
     omega = [np.max(np.abs(result.qd[:, angular]), initial=0.0)]
     omega += [np.max(np.linalg.norm(V[:, :3], axis=-1), initial=0.0) for V in result.twists.values()]
-    S_w = float(max(omega))
+    return S_v, S_a, float(max(omega))
+
+
+def _tau(duration: float, S_v: float, S_a: float, S_w: float) -> float:
     tau = duration
     if S_a > 0:
         tau = min(tau, S_v / S_a)
@@ -249,8 +347,9 @@ def plan(result: Result, motion: Motion, samples: int = DEFAULT_SAMPLES):
     return Steps(tau, h, len(centers), len(result.t)), centers
 
 
-def accuracy(result: Result, stencil: Result, problem) -> dict:
-    """How accurately the differenced quantities are known (absolute, weighted units).
+def accuracy(grid_residual: float, stencil: Result, problem) -> dict:
+    """How accurately the differenced quantities are known (absolute, weighted units);
+    ``grid_residual`` is the largest residual on the grid.
 
     * positions: ``ε_q = (largest residual + eps) / σ_min`` — Newton stops with the weighted
       residual below ``Tolerances.position``, and a residual r moves the solution by at most
@@ -271,7 +370,7 @@ def accuracy(result: Result, stencil: Result, problem) -> dict:
         J = problem.jacobian(stencil.screws)[:, :, unknown]
         A = J * problem.row_weights()[None, :, None] * weights[unknown][None, None, :]
         sigma_min = float(np.min(np.linalg.svd(A, compute_uv=False)[:, -1]))
-        residual = max(float(np.max(result.residual)), float(np.max(stencil.residual)))
+        residual = max(float(grid_residual), float(np.max(stencil.residual)))
         eps_q = (residual + EPS * q_scale) / sigma_min if sigma_min > 0 else math.inf
     else:
         eps_q = EPS * q_scale
@@ -353,9 +452,12 @@ def residual_check(result: Result, stencil: Result | None, tol: Tolerances = DEF
     t = result.t if stencil is None else np.concatenate([result.t, stencil.t])
     r = result.residual if stencil is None else np.concatenate([result.residual, stencil.residual])
     k = int(np.argmax(r))
+    return _residual(float(r[k]), float(t[k]), tol)
+
+
+def _residual(r: float, t: float, tol: Tolerances) -> Check:
     return Check("residual", "pose / loop-closure residual of the solved positions (rad, and "
-                 "lengths / the linkage's length scale)",
-                 float(r[k]), RESIDUAL_FACTOR * tol.position, t=float(t[k]))
+                 "lengths / the linkage's length scale)", r, RESIDUAL_FACTOR * tol.position, t=t)
 
 
 def rate_checks(stencil: Result, picks, steps: Steps, noise: dict, weights) -> list:
@@ -453,6 +555,13 @@ def identity_checks(result: Result) -> list:
     of ``α# = α s + Ω_parent × ω s``), so that rounding is measured against them even where
     ``α#`` vanishes.
     """
+    return _identity_checks(*_identity_errors(result))
+
+
+def _identity_errors(result: Result):
+    """``S = max |α#|``, ``terms = max(|α|, |Ω_parent| |ω|)`` and the largest error of each
+    identity of :func:`identity_checks` with its instant and pair, not yet divided by the
+    scale."""
     linkage = result.linkage
     angular = [j for j, p in enumerate(linkage.pairs) if p.is_angular]
     names = [linkage.pairs[j].name for j in angular]
@@ -465,21 +574,31 @@ def identity_checks(result: Result) -> list:
                 + [float(np.max(np.linalg.norm(result.twists[p][:, :3], axis=-1)
                                 * np.abs(result.qd[:, j]), initial=0.0))
                    for p, j in zip(parents, angular)])
+    perpendicular = _largest(np.abs(np.sum(E * s, axis=-1)), 1.0, result.t, names)
+    axial = _largest(np.abs(np.sum(sharp * s, axis=-1) - result.qdd[:, angular]), 1.0, result.t,
+                     names)
+    grounded = [i for i, j in enumerate(angular) if linkage.fixed in (linkage.pairs[j].parent,
+                                                                      linkage.pairs[j].child)]
+    fixed = _largest(np.linalg.norm(E[:, grounded], axis=-1), 1.0, result.t,
+                     [names[i] for i in grounded])
+    return S, terms, [perpendicular, axial, fixed]
+
+
+def _identity_checks(S: float, terms: float, errors) -> list:
     basis = f"max |α#| = {S:.3g} rad/s²"
     if terms > S:
         basis += f" (below max(|α|, |Ω_parent| |ω|) = {terms:.3g}, used instead)"
         S = terms
-    perpendicular = _largest(np.abs(np.sum(E * s, axis=-1)), S, result.t, names)
-    axial = _largest(np.abs(np.sum(sharp * s, axis=-1) - result.qdd[:, angular]), S, result.t, names)
-    grounded = [i for i, j in enumerate(angular) if linkage.fixed in (linkage.pairs[j].parent,
-                                                                      linkage.pairs[j].child)]
-    fixed = _largest(np.linalg.norm(E[:, grounded], axis=-1), S, result.t,
-                     [names[i] for i in grounded])
+
+    def relative(value):
+        return value / S if S > 0 else (0.0 if value == 0 else math.inf)
+
+    (perpendicular, t_p, w_p), (axial, t_a, w_a), (fixed, t_f, w_f) = errors
     return [
-        Check("perpendicular", "E = α# − α s is perpendicular to the axis", perpendicular[0],
-              IDENTITY, t=perpendicular[1], where=perpendicular[2], relative_to=basis),
-        Check("axial", "axial component of α# equals the relative α", axial[0], IDENTITY,
-              t=axial[1], where=axial[2], relative_to=basis),
-        Check("fixed_link", "E = 0 for pairs on the fixed link", fixed[0], IDENTITY,
-              t=fixed[1], where=fixed[2], relative_to=basis),
+        Check("perpendicular", "E = α# − α s is perpendicular to the axis", relative(perpendicular),
+              IDENTITY, t=t_p, where=w_p, relative_to=basis),
+        Check("axial", "axial component of α# equals the relative α", relative(axial), IDENTITY,
+              t=t_a, where=w_a, relative_to=basis),
+        Check("fixed_link", "E = 0 for pairs on the fixed link", relative(fixed), IDENTITY,
+              t=t_f, where=w_f, relative_to=basis),
     ]
