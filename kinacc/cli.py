@@ -213,7 +213,41 @@ Examples:
   kinacc check fanuc
   kinacc check my-arm.yaml --samples 360
   kinacc check four-bar --format json
+  kinacc check fanuc --intervals 100000 --format csv --output checks.csv --quiet
 """
+
+
+def output_options(formats=FORMATS):
+    """``--format``, ``--output`` and ``--quiet`` of ``check`` and ``branches`` (as ``solve``'s)."""
+    def decorate(command):
+        command = click.option("--quiet", "-q", is_flag=True,
+                               help="No progress bar on stderr (for scripts).")(command)
+        command = click.option("--output", "-o", "output", metavar="PATH", default=None,
+                               help="Write the table, JSON or CSV to PATH instead of stdout; the "
+                                    "file is replaced only when complete.")(command)
+        command = click.option("--format", "fmt", type=click.Choice(formats), default="table",
+                               show_default=True,
+                               help="table for people; json or csv for programs.")(command)
+        return command
+    return decorate
+
+
+def _write(output, write) -> None:
+    """``write(handle)`` to stdout, or atomically to ``--output`` (checked before any work by
+    :func:`_check_output`)."""
+    if output is None:
+        write(sys.stdout)
+        return
+    from .report.atomic import atomic_write
+
+    atomic_write(output, write)
+
+
+def _check_output(output) -> None:
+    if output is not None:
+        from .report.atomic import check_output_path
+
+        check_output_path(output)
 
 
 @main.command(epilog=EPILOG_CHECK)
@@ -221,26 +255,33 @@ Examples:
 @click.option("--samples", type=click.IntRange(min=1), default=None, metavar="N",
               help="Take finite differences around at most N grid instants, spread evenly "
                    "(default 100; the residual and identities are checked at every instant).")
-@click.option("--format", "fmt", type=click.Choice(("table", "json")), default="table",
-              show_default=True, help="table for people; json for programs.")
+@output_options()
 @click.option("--intervals", type=click.IntRange(min=1), metavar="N",
               help="Override the number of time intervals of the motion's grid.")
-def check(linkage, samples, fmt, intervals):
+def check(linkage, samples, fmt, output, quiet, intervals):
     """Run the analysis and double-check it by independent routes: residuals, finite
     differences of positions and rates, rotation matrices instead of screws, and the identities
     of the Adams-style acceleration. Exit status 1 if any check fails."""
     with errors_to_status():
         check_intervals(intervals)
+        _check_output(output)
         from .analysis import load
         from .report import checks
+        from .report.progress import progress_for
         from .verify.check import DEFAULT_SAMPLES, verify
 
-        verification = verify(*load(linkage), intervals=intervals,
-                              samples=samples or DEFAULT_SAMPLES)
-        if fmt == "json":
-            sys.stdout.write(checks.to_json(verification))
-        else:
-            checks.render(verification)
+        model, motion = load(linkage)
+        progress = progress_for(f"{model.name}: following the motion", quiet)
+        try:
+            verification = verify(model, motion, intervals=intervals,
+                                  samples=samples or DEFAULT_SAMPLES, progress=progress)
+        finally:
+            if progress is not None:
+                progress.close()
+        writers = {"json": lambda handle: handle.write(checks.to_json(verification)),
+                   "csv": lambda handle: handle.write(checks.to_csv(verification)),
+                   "table": lambda handle: checks.render(verification, file=handle)}
+        _write(output, writers[fmt])
         if not verification.passed:
             names = ", ".join(c.name for c in verification.failed)
             click.echo(f"kinacc: check failed: {names}", err=True)
@@ -310,6 +351,7 @@ EPILOG_BRANCHES = """\b
 Examples:
   kinacc branches fanuc --at 0
   kinacc branches four-bar --format json
+  kinacc branches puma560 --format csv --output solutions.csv
   kinacc compare four-bar --branch 1
   kinacc solve puma560 --branch front/up/no-flip --at 1
 """
@@ -319,11 +361,11 @@ Examples:
 @click.argument("linkage", metavar="NAME|FILE")
 @click.option("--at", "at", type=float, default=None, metavar="T",
               help="The instant (s); default: the start of the motion.")
-@click.option("--format", "fmt", type=click.Choice(("table", "json")), default="table",
-              show_default=True)
-def branches(linkage, at, fmt):
+@output_options()
+def branches(linkage, at, fmt, output, quiet):
     """Every solution of the position equations at an instant; the followed one is marked."""
     with errors_to_status():
+        _check_output(output)
         from .analysis import branches as branch_listing
         from .analysis import load
 
@@ -331,11 +373,15 @@ def branches(linkage, at, fmt):
         if fmt == "json":
             import json
 
-            sys.stdout.write(json.dumps(listing, indent=2) + "\n")
+            _write(output, lambda handle: handle.write(json.dumps(listing, indent=2) + "\n"))
+        elif fmt == "csv":
+            from .report.export import branches_csv
+
+            _write(output, lambda handle: handle.write(branches_csv(listing)))
         else:
             from .report.table import branch_table, render
 
-            render([branch_table(listing)])
+            _write(output, lambda handle: render([branch_table(listing)], file=handle))
 
 
 @main.command(epilog=EPILOG_EXAMPLES)

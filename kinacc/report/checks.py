@@ -108,3 +108,27 @@ def to_dict(verification: Verification) -> dict:
 
 def to_json(verification: Verification) -> str:
     return json.dumps(to_dict(verification), indent=2) + "\n"
+
+
+#: Columns of ``kinacc check --format csv``: one row per check, in the order of the table.
+CSV_COLUMNS = ("name", "passed", "error", "tolerance", "t", "where", "relative_to", "title",
+               "detail")
+
+
+def to_csv(verification: Verification) -> str:
+    """One header line, then one row per check (:data:`CSV_COLUMNS`); numbers at full
+    precision, an infinite error (a failed analysis) and missing values empty."""
+    import csv
+    import io
+
+    def number(x):
+        return "" if x is None or not math.isfinite(x) else repr(float(x))
+
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(CSV_COLUMNS)
+    for c in verification.checks:
+        writer.writerow([c.name, "true" if c.passed else "false", number(c.error),
+                         number(c.tolerance), number(c.t), c.where or "", c.relative_to, c.title,
+                         c.detail])
+    return buffer.getvalue()

@@ -445,6 +445,26 @@ def write_csv(results, file, verdicts: bool = False) -> None:
             file.write(text)
 
 
+#: Columns of ``kinacc branches --format csv`` before one column per pair (its position).
+BRANCH_COLUMNS = ("index", "name", "selected", "condition_number")
+
+
+def branches_csv(listing: dict) -> str:
+    """``kinacc branches --format csv``: one row per solution
+    (:func:`kinacc.analysis.branches`): :data:`BRANCH_COLUMNS`, then each pair's position (rad,
+    or the file's length unit), at full precision."""
+    import csv
+
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(list(BRANCH_COLUMNS) + list(listing["pairs"]))
+    for s in listing["solutions"]:
+        writer.writerow([s["index"], s["name"] or "", "true" if s["index"] == listing["selected"]
+                         else "false", repr(float(s["condition_number"]))]
+                        + [repr(float(x)) for x in s["positions"]])
+    return buffer.getvalue()
+
+
 def _chain(first, rest):
     yield first
     yield from rest
