@@ -12,6 +12,9 @@ grid, so the analysis is timed by a small script that consumes ``analyse_chunks`
   (the shared machine changes speed within minutes; interleaving makes the ratios fair);
 * µs per CSV row (N × pairs rows) and per JSON sample, whole process;
 * with ``--before``, the ratio before / after of each command;
+* ``kinacc solve fanuc --intervals 20000`` (its default table) against the analysis alone;
+* start-up: ``kinacc compare fanuc --format json`` against ``python -c "import numpy, yaml,
+  click"``;
 * with ``--memory``, the peak memory (max RSS, ``/usr/bin/time -v``) of the 1,000,000-sample
   commands of issue 14: ``compare`` (summary), ``check``, ``solve --plot``, ``solve``.
 """
@@ -88,6 +91,14 @@ def main() -> None:
                        fmt, "--quiet"]
             variants[f"{fmt} {label}"] = lambda tree=tree, command=command: run(tree, command)
     variants["analysis"] = lambda: run(ROOT, ["-c", ANALYSIS, str(N - 1)])
+    # solve's default table at 20,000 intervals against the analysis of the same grid
+    variants["solve 20000"] = lambda: run(ROOT, ["-m", "kinacc", "solve", "fanuc", "--intervals",
+                                                 "20000", "--quiet"])
+    variants["analysis 20000"] = lambda: run(ROOT, ["-c", ANALYSIS, "20000"])
+    # start-up: a short JSON run against the bare imports
+    for label, tree in trees.items():
+        variants[f"startup {label}"] = lambda tree=tree: run(tree, [
+            "-m", "kinacc", "compare", "fanuc", "--format", "json"])
     variants["imports"] = lambda: run(ROOT, ["-c", "import numpy, yaml, click"])
     print(f"FANUC, {N:,} samples ({N * pairs:,} CSV rows), median of {args.rounds} interleaved "
           "rounds, whole process, stdout to /dev/null")
@@ -103,6 +114,11 @@ def main() -> None:
         for fmt in ("csv", "json"):
             ratio = medians[f"{fmt} before"] / medians[f"{fmt} after"]
             print(f"  {fmt}: before / after = {ratio:.2f}")
+    print(f"  solve fanuc --intervals 20000 (default table) / its analysis = "
+          f"{medians['solve 20000'] / medians['analysis 20000']:.2f}")
+    for label in trees:
+        print(f"  start-up {label}: compare fanuc --format json / import numpy, yaml, click = "
+              f"{medians[f'startup {label}'] / medians['imports']:.2f}")
     if args.memory:
         with tempfile.TemporaryDirectory() as folder:
             figure = os.path.join(folder, "f.png")

@@ -56,8 +56,8 @@ def test_solve_without_at_prints_range_and_peaks_per_pair(name, monkeypatch):
 def test_per_instant_prints_a_table_per_grid_instant():
     text = run("solve", "four-bar", "--intervals", "6", "--per-instant")
     assert text.count("spherical four-bar — t = ") == 7
-    assert text == run("solve", "four-bar", "--intervals", "6", *sum(
-        (["--at", repr(float(t))] for t in np.linspace(0, 1, 7)), []))
+    instants = [word for t in np.linspace(0, 1, 7) for word in ("--at", repr(float(t)))]
+    assert text == run("solve", "four-bar", "--intervals", "6", *instants)
 
 
 def test_at_still_prints_its_instants():
