@@ -91,9 +91,11 @@ def _verdict_entry(comparison, k: int, j: int, pair) -> dict:
 
 
 #: Samples turned into text, and written, at a time (~3 kB a sample for a 6-pair arm in JSON,
-#: ~0.9 kB in CSV): large enough that the per-block work (one slice assignment per column) is
-#: negligible, small enough that a block's number texts (~90,000 objects in JSON) stay a few MB.
-TEXT_BLOCK = 1024
+#: ~0.9 kB in CSV). The per-block work (one slice assignment per column) is negligible from a
+#: few dozen samples on; beyond a few hundred the block's ~100 objects a sample outgrow the
+#: caches: writing 10,000 FANUC samples as JSON measured ~20 % faster in blocks of 128 than
+#: of 1,024 (CSV the same).
+TEXT_BLOCK = 128
 
 NUMBER, STRING = "\0", "\1"  # json escapes both in a name: they mark only the values' places
 
