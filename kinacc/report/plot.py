@@ -123,7 +123,7 @@ def _unit(display: Display, scale: float) -> str:
     return f"{power_label(scale)}{display.angle_unit}/s²"
 
 
-def compare_figure(history, marks=None, display: Display = Display()):
+def compare_figure(history, marks=None, display: Display = Display(), summary=None):
     """Which pairs differ and by how much, at a glance: one panel per pair on one shared
     magnitude axis, ``|α|`` and Adams-style ``|α#|`` with the gap between them filled (it is
     ``√(α² + |E|²) − |α|``), the verdict as a coloured badge, the largest gap marked and
@@ -139,12 +139,15 @@ def compare_figure(history, marks=None, display: Display = Display()):
         The whole motion (the grid).
     marks : Result, optional
         The reported instants, drawn as markers.
+    summary : kinacc.derive.verdict.Summary, optional
+        Of the whole motion, when ``history`` is decimated (:mod:`kinacc.report.history`).
     """
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
     comparison = verdict.compare(history)
-    summary = verdict.summarise(comparison)
+    if summary is None:
+        summary = verdict.summarise(comparison)
     pairs = history.linkage.pairs
     driven = set(getattr(history.motion, "inputs", {}) or {})
     f = display.angle_factor
@@ -310,7 +313,7 @@ def _empty(ax, pair, text: str) -> None:
     ax.set_yticks([])
 
 
-def components_figure(history, marks=None, display: Display = Display()):
+def components_figure(history, marks=None, display: Display = Display(), summary=None):
     """One panel per pair: ``α#`` decomposed in a frame aligned with the pair axis and fixed in
     the parent link (:func:`kinacc.derive.verdict.axis_frame_components`): the axial component
     ``α#·s`` (= α) and the perpendicular ones ``E·x``, ``E·y``, with ``|E|``."""
@@ -318,7 +321,8 @@ def components_figure(history, marks=None, display: Display = Display()):
 
     components = verdict.axis_frame_components(history)                  # (N, n, 3)
     comparison = verdict.compare(history)
-    summary = verdict.summarise(comparison)
+    if summary is None:
+        summary = verdict.summarise(comparison)
     pairs = history.linkage.pairs
     f = display.angle_factor
     scale = display.acceleration_scale(f * components)
