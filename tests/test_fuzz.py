@@ -49,14 +49,16 @@ def run_cli(path, command="solve", fmt="csv"):
 
 
 def check_contract(result, path: str):
-    """Exit 0 with output and a silent stderr, or 1/2 with one to three lines on stderr, the
+    """Exit 0 with output and nothing on stderr but ``kinacc: warning: `` lines (one a line;
+    e.g. a deg file's input written in radians), or 1/2 with one to three lines on stderr, the
     first ``kinacc: error: `` naming the file (bad input) or the instant (analysis)."""
     assert result.exception is None or isinstance(result.exception, SystemExit), \
         repr(result.exception)
     assert result.exit_code in (0, 1, 2), result.output
     assert "Traceback" not in result.output
     if result.exit_code == 0:
-        assert result.stderr == "" and result.stdout
+        assert result.stdout
+        assert all(line.startswith("kinacc: warning: ") for line in result.stderr.splitlines())
         return
     lines = result.stderr.splitlines()
     assert 1 <= len(lines) <= 3, result.stderr
