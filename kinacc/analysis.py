@@ -28,6 +28,7 @@ from .geometry.adams import adams_style, perpendicular_difference
 from .geometry.screw import lie_product
 from .model.linkage import Linkage
 from .model.motion import Branch, Motion, TimeGrid
+from .model.smoothness import check_motion
 from .solve.equations import Problem, RateSystem
 from .solve.kinematics import screws_at
 from .solve.position import (
@@ -390,7 +391,10 @@ def positions(problem: Problem, motion: Motion, at=None, intervals: int | None =
                              f"[{grid.start:g}, {grid.stop:g}] s", key="motion.time")
         # follow the branch along the grid only as far as the last requested instant
         last = int(np.searchsorted(times, at[-1], side="right"))
+        check_motion(motion, grid.start, float(at[-1]), times)
         times = times[:max(last, 1)]
+    else:
+        check_motion(motion, grid.start, grid.stop, times)
     from .solve.tracking import follow_wrist
 
     # wrist-partitioned arms: every inverse solution in closed form, the branch matched along

@@ -151,7 +151,9 @@ CASES = [
          "motion expression '300 + log(t)' is undefined (log of a non-positive number)"),
     Case('motion-overflow', 1, 'at t = 1.5708 s',
          "motion expression '300 + exp(1000*t)' is undefined (value is not finite)"),
-    Case('motion-sqrt-negative', 1, 'at t = 1.5708 s',
+    # the first instant where it is undefined, found between the samples (the first sample
+    # beyond it is 1.5708)
+    Case('motion-sqrt-negative', 1, 'at t = 1.5 s',
          "motion expression '300 + sqrt(1.5 - t)' is undefined (sqrt of a negative number)"),
     Case('nan', 2, "nan.yaml:23: key 'motion.time.stop'",
          'expected a finite number; got nan'),

@@ -14,7 +14,6 @@ Every error names the file, line and key (:mod:`kinacc.input.source`).
 
 from __future__ import annotations
 
-
 import numpy as np
 
 from ..geometry.transform import (
@@ -30,6 +29,7 @@ from ..geometry.transform import (
 from ..model.expression import ExpressionError, free_names
 from ..model.linkage import Linkage, Pair
 from ..model.motion import (
+    AxisAngleOrientation,
     Branch,
     ConstantOrientation,
     EulerOrientation,
@@ -447,6 +447,14 @@ def _pose(node: Located, units: Units) -> PoseMotion:
             R = EulerOrientation(axes, angles).evaluate(np.zeros(1))[0][0]
             return PoseMotion(position, ConstantOrientation(np.array(R)))
         return PoseMotion(position, EulerOrientation(axes, angles))
+    if "axis" in fields and "angle" in fields and "matrix" not in fields:
+        angle = expression(fields["angle"], "angle", units)
+        if not angle.expression.is_constant:
+            axis = np.array([quantity(c, "number", units) for c in fields["axis"].sequence(3)])
+            norm = np.linalg.norm(axis)
+            if norm < 1e-12:
+                raise fields["axis"].error("the axis has zero length")
+            return PoseMotion(position, AxisAngleOrientation(axis / norm, angle))
     return PoseMotion(position, ConstantOrientation(_rotation(orient, units)))
 
 

@@ -65,6 +65,13 @@ class Pair:
         """True for pairs whose variable is an angle (R, H)."""
         return self.kind != "P"
 
+    @property
+    def is_periodic(self) -> bool:
+        """True for pairs whose configuration repeats when the variable changes by 2π: only R.
+
+        An H pair's angle is not periodic: a turn of 2π also slides it by ``2π · pitch``."""
+        return self.kind == "R"
+
 
 @frozen
 class Step:

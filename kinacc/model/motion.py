@@ -10,7 +10,9 @@ to match are exact:
   (``theory.md``, conventions), with ``a_O = p̈ − α × p − ω × (ω × p)``;
 * orientation as three Euler angles ``R = R_1(φ_1) R_2(φ_2) R_3(φ_3)`` about moving axes:
   ``ω = Σ_k φ̇_k a_k`` and ``α = Σ_k φ̈_k a_k + Σ_{j<k} φ̇_j a_j × φ̇_k a_k``, with ``a_k`` the
-  k-th rotation axis in the ground frame (the Lie-screw structure, for angular velocities).
+  k-th rotation axis in the ground frame (the Lie-screw structure, for angular velocities);
+* orientation as an angle ``φ(t)`` about a fixed unit axis ``u``: ``R = exp(φ [u])``,
+  ``ω = u φ̇`` and ``α = u φ̈`` (one rotation about a fixed axis: no Lie-product term).
 """
 
 from __future__ import annotations
@@ -22,7 +24,11 @@ import numpy as np
 from ..core.errors import AnalysisError
 from ..core.record import frozen
 from ..geometry.screw import reduced_acceleration, velocity_state
-from ..geometry.transform import ELEMENTARY_ROTATION, from_rotation_translation
+from ..geometry.transform import (
+    ELEMENTARY_ROTATION,
+    from_rotation_translation,
+    rotation_about_axis,
+)
 from .expression import EvaluationError, Expression
 
 _UNIT = {"x": np.array([1.0, 0, 0]), "y": np.array([0, 1.0, 0]), "z": np.array([0, 0, 1.0])}
@@ -116,11 +122,26 @@ class EulerOrientation:
 
 
 @frozen
+class AxisAngleOrientation:
+    """``R = exp(φ(t) [u])``: a rotation by the angle expression ``φ`` about the fixed unit
+    axis ``u`` (ground frame); ``ω = u φ̇``, ``α = u φ̈``."""
+
+    axis: np.ndarray
+    angle: Scaled
+
+    def evaluate(self, t):
+        """Rotation, angular velocity and angular acceleration, shapes (N, 3, 3), (N, 3), (N, 3)."""
+        phi, phi_d, phi_dd = self.angle.jet(np.asarray(t, dtype=float))
+        R = rotation_about_axis(self.axis, phi)
+        return R, phi_d[:, None] * self.axis, phi_dd[:, None] * self.axis
+
+
+@frozen
 class PoseMotion:
     """End-effector pose as functions of time: origin ``p(t)`` and orientation ``R(t)``."""
 
     position: tuple  # three Scaled
-    orientation: object  # ConstantOrientation | EulerOrientation
+    orientation: object  # ConstantOrientation | EulerOrientation | AxisAngleOrientation
 
     def evaluate(self, t):
         """Target transform, velocity state and reduced acceleration state at ``t``.

@@ -3,7 +3,9 @@
 The records every branch method returns (:class:`Solution`, :class:`Solutions`: the closed
 forms of :mod:`kinacc.solve.closed_forms` and :mod:`kinacc.solve.wrist`, the numeric search of
 :mod:`kinacc.solve.branch`) and the metric they are compared by: weighted differences, angles
-of revolute and helical pairs modulo 2π (:func:`distance`, :func:`wrap`).
+of revolute pairs modulo 2π (:func:`distance`, :func:`wrap`). Only R pairs are periodic: a
+helical pair turned by 2π has also slid by 2π · pitch, a different configuration, so its angle
+is compared and reported as it is.
 """
 
 from __future__ import annotations
@@ -15,7 +17,7 @@ import numpy as np
 from ..core.record import frozen
 from .equations import Problem
 
-#: Two solutions closer than this (weighted, angles modulo 2π) are the same.
+#: Two solutions closer than this (weighted, R angles modulo 2π) are the same.
 DISTINCT = 1e-6
 
 
@@ -26,7 +28,7 @@ class Solution:
     Attributes
     ----------
     q : ndarray, shape (n,)
-        All pair variables (driven ones included), angles in (−π, π].
+        All pair variables (driven ones included), R angles in (−π, π] (H angles as solved).
     name : str or None
         A geometric name where the closed form defines one (e.g. ``front/up/no-flip``).
     condition : float
@@ -48,19 +50,19 @@ class Solutions:
 
 
 def wrap(problem: Problem, q) -> np.ndarray:
-    """Angles of R and H pairs wrapped into (−π, π]; prismatic values unchanged."""
+    """Angles of R pairs wrapped into (−π, π]; H angles and prismatic values unchanged."""
     q = np.array(q, dtype=float)
     for j, pair in enumerate(problem.linkage.pairs):
-        if pair.is_angular:
+        if pair.is_periodic:
             q[..., j] = -np.remainder(-q[..., j] + math.pi, 2 * math.pi) + math.pi
     return q
 
 
 def distance(problem: Problem, a, b) -> float:
-    """Largest weighted difference between two configurations, angles modulo 2π."""
+    """Largest weighted difference between two configurations, R angles modulo 2π."""
     weights = problem.column_weights()
     d = np.asarray(a, dtype=float) - np.asarray(b, dtype=float)
     for j, pair in enumerate(problem.linkage.pairs):
-        if pair.is_angular:
+        if pair.is_periodic:
             d[..., j] = np.remainder(d[..., j] + math.pi, 2 * math.pi) - math.pi
     return float(np.max(np.abs(d / weights), initial=0.0))

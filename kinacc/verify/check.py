@@ -376,9 +376,11 @@ def rate_checks(stencil: Result, picks, steps: Steps, noise: dict, weights) -> l
     t = stencil.t[picks[:, 2]]
     q = stencil.q[picks] / weights
     angular = np.array([p.is_angular for p in linkage.pairs])
-    # positions are angles defined modulo 2π: difference them against the centre, wrapped
+    # R angles are defined modulo 2π: difference them against the centre, wrapped (H angles
+    # are not periodic: a turn also slides the pair)
+    periodic = np.array([p.is_periodic for p in linkage.pairs])
     dq = q - q[:, 2:3]
-    dq[..., angular] = np.remainder(dq[..., angular] + np.pi, 2 * np.pi) - np.pi
+    dq[..., periodic] = np.remainder(dq[..., periodic] + np.pi, 2 * np.pi) - np.pi
     qd = stencil.qd[picks] / weights
     qdd = stencil.qdd[picks] / weights
     S_v = float(np.max(np.abs(qd[:, 2]), initial=0.0))
