@@ -144,7 +144,55 @@ class _Kinacc(click.Group):
             import gc
 
             gc.set_threshold(GC_YOUNG_THRESHOLD, *gc.get_threshold()[1:])
-        return super().main(args, *more, **options)
+            _catch_signals()
+        try:
+            return super().main(args, *more, **options)
+        except (Interrupted, KeyboardInterrupt) as stop:
+            _interrupted(stop)
+
+
+class Interrupted(BaseException):
+    """A signal that ends the run (SIGTERM, SIGHUP; SIGINT in a ``kinacc`` process), raised in
+    the main thread so that every ``finally`` runs: a half-written ``--output`` temporary file is
+    removed (:func:`kinacc.report.atomic.atomic_write`) before the process exits with status
+    128 + the signal's number (130 for Ctrl-C, 143 for SIGTERM)."""
+
+    def __init__(self, signum: int):
+        super().__init__(signum)
+        self.signum = signum
+
+
+def _raise_interrupted(signum, frame):
+    import signal
+
+    signal.signal(signum, signal.SIG_DFL)  # a second signal ends the process at once
+    raise Interrupted(signum)
+
+
+def _catch_signals() -> None:
+    import signal
+
+    for name in ("SIGINT", "SIGTERM", "SIGHUP"):
+        number = getattr(signal, name, None)
+        if number is not None and signal.getsignal(number) is not signal.SIG_IGN:
+            signal.signal(number, _raise_interrupted)
+
+
+def _interrupted(stop) -> None:
+    """One short line and the conventional status: 128 + the signal (130 for Ctrl-C)."""
+    import signal
+
+    number = stop.signum if isinstance(stop, Interrupted) else signal.SIGINT
+    try:
+        click.echo("kinacc: interrupted", err=True)
+    except (OSError, ValueError):
+        pass
+    raise SystemExit(128 + int(number))
+
+
+#: errno values of a write that failed for lack of room or of a device: the output is lost, the
+#: run failed (exit 1), the usage was right.
+_OUTPUT_ERRNOS = ("ENOSPC", "EDQUOT", "EFBIG", "EIO")
 
 
 @click.group(cls=_Kinacc, context_settings={"help_option_names": ["-h", "--help"]})
@@ -379,16 +427,32 @@ class errors_to_status:
 
     def __exit__(self, kind, error, traceback):
         self._warnings.__exit__(None, None, None)
-        from .core.errors import KinaccError
+        from .core.errors import KinaccError, describe_os_error
 
+        if error is None:
+            try:  # a full stdout (> /dev/full) fails here, not at the interpreter's exit
+                sys.stdout.flush()
+            except OSError as failed:
+                error = failed
         if error is None or isinstance(error, (click.exceptions.Exit, click.ClickException,
-                                               click.exceptions.Abort, SystemExit)):
+                                               click.exceptions.Abort, SystemExit, Interrupted)):
             return False
+        if isinstance(error, KeyboardInterrupt):
+            _interrupted(error)
         if isinstance(error, KinaccError):
             click.echo(f"kinacc: error: {printable(error.message)}", err=True)
             raise SystemExit(error.exit_status)
         if isinstance(error, BrokenPipeError):
+            _discard_stdout()
             raise SystemExit(0)
+        import errno
+
+        if isinstance(error, OSError) and error.errno in {getattr(errno, name, None)
+                                                          for name in _OUTPUT_ERRNOS}:
+            _discard_stdout()
+            click.echo(f"kinacc: error: cannot write the output: {describe_os_error(error)}",
+                       err=True)
+            raise SystemExit(1)
         if type(error).__name__ == "LinAlgError":  # numpy's, on non-finite numbers
             click.echo(f"kinacc: error: numerical failure ({error}): non-finite numbers in the "
                        "equations — are the linkage's dimensions and the motion sensible?",
@@ -401,13 +465,28 @@ class errors_to_status:
         raise SystemExit(1)
 
 
+def _discard_stdout() -> None:
+    """Point stdout at /dev/null, so that the interpreter's final flush of what could not be
+    written does not fail a second time (Python's documented recipe for SIGPIPE)."""
+    try:
+        descriptor = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(descriptor, sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError):  # CliRunner's stdout has no descriptor
+        pass
+
+
 def printable(message: str) -> str:
-    """``message`` on one line: control characters (a newline in a key read from a file, an
-    escape sequence) and lone surrogates are shown as escapes, not sent to the terminal."""
+    """``message`` on one line, at most :data:`~kinacc.core.errors.MAX_MESSAGE` characters:
+    control and format characters (a newline in a key read from a file, an escape sequence, a
+    bidirectional override) and lone surrogates are shown as escapes, not sent to the
+    terminal."""
     import unicodedata
 
-    return "".join(ch.encode("unicode_escape").decode("ascii")
-                   if unicodedata.category(ch) in ("Cc", "Cs") else ch for ch in message)
+    from .core.errors import bounded
+
+    return bounded("".join(ch.encode("unicode_escape").decode("ascii")
+                           if unicodedata.category(ch) in ("Cc", "Cs", "Cf") else ch
+                           for ch in message))
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -11,7 +11,7 @@ from click.testing import CliRunner
 
 from kinacc import analysis
 from kinacc.cli import main
-from kinacc.core.errors import AnalysisError, InputError
+from kinacc.core.errors import AnalysisError, InputError, OutputError
 from kinacc.report.atomic import atomic_write, check_output_path
 from tests.test_corpus import CORPUS
 
@@ -70,14 +70,14 @@ def test_a_failing_writer_creates_nothing(tmp_path):
     assert list(tmp_path.iterdir()) == []
 
 
-def test_disk_full_is_an_input_error_and_the_old_file_stays(tmp_path):
+def test_disk_full_is_an_output_error_and_the_old_file_stays(tmp_path):
     target = tmp_path / "out.csv"
     target.write_text("old\n")
 
     def writer(handle):
         raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
 
-    with pytest.raises(InputError, match="cannot write: No space left on device") as info:
+    with pytest.raises(OutputError, match="cannot write: no space left on the device") as info:
         atomic_write(target, writer)
     assert info.value.file == str(target)
     assert target.read_text() == "old\n" and _leftovers(tmp_path) == []
@@ -254,5 +254,5 @@ def test_output_may_not_overwrite_the_input(tmp_path):
     before = source.read_text()
     result = CliRunner().invoke(main, ["solve", str(source), "--output", str(source)])
     assert result.exit_code == 2
-    assert "--output is the linkage file itself" in result.stderr
+    assert "--output would overwrite the linkage file" in result.stderr
     assert source.read_text() == before

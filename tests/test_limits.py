@@ -72,12 +72,27 @@ def test_a_file_at_the_limit_is_read(tmp_path):
     assert source.read_document(str(path)).mapping()["name"].text() == "x"
 
 
-def test_an_endless_file_is_read_only_up_to_the_limit():
-    """/dev/zero has no size; the read is bounded (it would otherwise never end)."""
+def test_a_device_is_refused_before_it_is_read():
+    """/dev/zero has no size and never ends: refused by its type, nothing is read."""
     start = time.perf_counter()
-    with pytest.raises(InputError, match="file is too large"):
+    with pytest.raises(InputError, match="is a device, not a linkage file"):
         source.read_document("/dev/zero")
     assert time.perf_counter() - start < 10
+
+
+def test_an_endless_pipe_is_read_only_up_to_the_limit():
+    """A pipe has no size; the read stops one byte past the limit."""
+    import subprocess
+    import sys
+
+    writer = subprocess.Popen([sys.executable, "-c", "import sys\nwhile True: sys.stdout.buffer.write(b'#' * 65536)"],
+                              stdout=subprocess.PIPE)
+    try:
+        with pytest.raises(InputError, match="file is too large"):
+            source.read_document(f"/dev/fd/{writer.stdout.fileno()}")
+    finally:
+        writer.kill()
+        writer.wait()
 
 
 # --- nodes and nesting ----------------------------------------------------------------------

@@ -149,8 +149,8 @@ def test_failed_figure_leaves_existing_file_untouched(tmp_path, monkeypatch):
 
     monkeypatch.setattr(Figure, "savefig", broken)
     result = run("compare", "four-bar", "--intervals", "30", "--plot", str(path))
-    assert result.exit_code == 2
-    assert "cannot write" in result.stderr and "No space left on device" in result.stderr
+    assert result.exit_code == 1  # the run failed; the usage was right (issue 19)
+    assert "cannot write: no space left on the device" in result.stderr
     assert path.read_bytes() == b"previous figure"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["figure.png"]   # no temporary left
     assert result.stdout == ""

@@ -4,12 +4,27 @@
 * :class:`AnalysisError` — the input is well formed but the analysis cannot be done:
   the linkage cannot be assembled, the configuration is singular, a motion expression is
   undefined at some instant (exit status 1).
+* :class:`OutputError` — the results cannot be written (a full disk, an I/O error) once the
+  work is done (exit status 1: the usage was right, the run failed).
 
 Library code raises them; only the command-line edge (:mod:`kinacc.cli`) turns them into a
 message on stderr and an exit status.
 """
 
 from __future__ import annotations
+
+#: Longest error message printed, in characters: a message that lists what it found (pairs,
+#: links) is cut there, with the count of what was left out, so that no input can flood a
+#: terminal or a log (an unconnected-links message once ran to 187 KB).
+MAX_MESSAGE = 1000
+
+
+def bounded(message: str, limit: int = MAX_MESSAGE) -> str:
+    """``message`` cut to ``limit`` characters, saying how much was cut."""
+    if len(message) <= limit:
+        return message
+    rest = len(message) - limit
+    return f"{message[:limit]}… ({rest} more characters)"
 
 
 class KinaccError(Exception):
@@ -82,3 +97,32 @@ class AnalysisError(KinaccError):
         if self.t is None:
             return self.args[0]
         return f"at t = {self.t:.6g} s: {self.args[0]}"
+
+
+class OutputError(KinaccError):
+    """The output cannot be written: no space left, an I/O error (exit status 1).
+
+    A path that cannot be written at all (no such directory, permission denied) is found
+    before the analysis and is an :class:`InputError`.
+    """
+
+    exit_status = 1
+
+    def __init__(self, message: str, *, file: str | None = None):
+        super().__init__(message)
+        self.file = file
+
+    @property
+    def message(self) -> str:
+        return f"{self.file}: {self.args[0]}" if self.file else self.args[0]
+
+
+def describe_os_error(error: OSError) -> str:
+    """An OS error in words for a message: ``no space left on the device`` for ENOSPC."""
+    import errno
+
+    if error.errno == errno.ENOSPC:
+        return "no space left on the device"
+    if error.errno == errno.EDQUOT:
+        return "disk quota exceeded"
+    return error.strerror or str(error)

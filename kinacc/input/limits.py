@@ -12,6 +12,18 @@ from ..core.errors import InputError
 MAX_INTERVALS = 1_000_000
 
 
+#: Largest number of pairs of a linkage. The shipped ones have up to 8; a 200-pair serial
+#: chain takes ~2 s and 60 MB for 100 intervals, and the work grows faster than the pairs
+#: (a 2,000-pair chain took 55 s and 300 MB), so the bound is checked before any is built.
+MAX_PAIRS = 200
+
+
+def check_pairs(count: int, where) -> None:
+    """At most :data:`MAX_PAIRS` pairs, else an input error at ``where`` (a Located node)."""
+    if count > MAX_PAIRS:
+        raise where.error(f"the linkage has {count} pairs; the limit is {MAX_PAIRS}")
+
+
 def check_intervals(intervals):
     """``--intervals`` within :data:`MAX_INTERVALS`, else a one-line input error."""
     if intervals is not None and intervals > MAX_INTERVALS:

@@ -37,7 +37,7 @@ from ..model.motion import (
     PoseMotion,
     TimeGrid,
 )
-from .limits import MAX_INTERVALS  # noqa: E402  (re-exported: kinacc.input.loader.MAX_INTERVALS)
+from .limits import MAX_INTERVALS, check_pairs  # noqa: E402  (MAX_INTERVALS re-exported)
 from .source import Located, clip, read_document, suggest
 from .units import ANGLE, LENGTH, Units, split_unit
 from .values import PAIR_TYPES, expression, quantity, why_refused
@@ -96,6 +96,7 @@ def build(root: Located):
         pairs, links, fixed, reference = pairs_linkage(top["pairs"], top.get("links"),
                                                        top.get("fixed"), units, root)
         end_link = None
+    check_pairs(len(pairs), top["dh"] if "dh" in top else top["pairs"])
     tool = _transform(top["tool"], units) if "tool" in top else np.eye(4)
     linkage = Linkage(name=name, length_unit=units.length, pairs=tuple(pairs), links=tuple(links),
                       fixed=fixed, end_effector=end_link, tool=tool, source=root.file,
@@ -130,6 +131,8 @@ def _dh_linkage(node: Located, units: Units, base_node):
         loop = entries["loop"].scalar()
         if not isinstance(loop, bool):
             raise entries["loop"].error("expected true or false")
+    if entries["rows"].is_sequence:  # before any row is read (a proximal row 0 has no pair)
+        check_pairs(len(entries["rows"].node.value) - 1, entries["rows"])
     rows = _dh_rows(entries, convention)
     cells = [_dh_row(r, cols, units) for r, cols in rows]
     has_prev = any("a_prev" in c or "alpha_prev" in c for c in cells)

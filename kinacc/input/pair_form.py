@@ -24,6 +24,7 @@ import numpy as np
 
 from ..geometry.transform import from_rotation_translation, invert, screw_motion_z
 from ..model.linkage import Pair
+from .limits import check_pairs
 from .source import Located, suggest
 from .values import PAIR_TYPES, quantity
 
@@ -71,6 +72,7 @@ def pairs_linkage(pairs_node: Located, links_node, fixed_node, units, root: Loca
         if fixed not in declared:
             raise fixed_node.error(f"the fixed link '{fixed}' is not in 'links'"
                                    f"{suggest(fixed, declared)}")
+    check_pairs(len(pairs_node.node.value) if pairs_node.is_sequence else 0, pairs_node)
     items = pairs_node.sequence()
     if not items:
         raise pairs_node.error("the linkage has no pairs")

@@ -85,21 +85,7 @@ def read_document(path: str) -> "Located":
         column), or an empty document.
     """
     shown = str(path)
-    if not os.path.exists(path):
-        raise InputError("no such file", file=shown)
-    if os.path.isdir(path):
-        raise InputError("is a directory, not a linkage file", file=shown)
-    size = os.path.getsize(path)
-    if size > MAX_FILE_BYTES:
-        raise InputError(f"file is too large ({size} bytes; the limit is {MAX_FILE_BYTES})", file=shown)
-    try:
-        with open(path, "rb") as handle:
-            # bounded even where the size is unknown (a pipe, /dev/zero)
-            raw = handle.read(MAX_FILE_BYTES + 1)
-    except OSError as error:
-        raise InputError(f"cannot read: {error.strerror}", file=shown) from None
-    if len(raw) > MAX_FILE_BYTES:
-        raise InputError(f"file is too large (more than {MAX_FILE_BYTES} bytes)", file=shown)
+    raw = read_bounded(path, MAX_FILE_BYTES, "a linkage file")
     if raw.startswith((b"\xff\xfe", b"\xfe\xff")):
         raise InputError("is UTF-16 text; save it as UTF-8", file=shown)
     if b"\0" in raw:
@@ -112,6 +98,63 @@ def read_document(path: str) -> "Located":
         raise InputError(f"is not UTF-8 text (byte 0x{raw[error.start]:02x} at column {column}); "
                          "save it as UTF-8", file=shown, line=line) from None
     return parse_document(text, shown)
+
+
+def read_bounded(path, limit: int, what: str) -> bytes:
+    """The bytes of the file at ``path``, at most ``limit`` of them, without ever blocking in
+    ``open`` or reading without bound.
+
+    A regular file larger than ``limit`` is refused before it is read. A named pipe (or
+    process substitution, ``<(…)``) is opened with ``O_NONBLOCK`` — so that a pipe nobody
+    writes to reads as empty instead of blocking forever — and then read up to ``limit + 1``
+    bytes; devices (``/dev/zero``, a terminal) and sockets are refused by their type before
+    anything is read. ``what`` names the expected content in messages ("a CSV file").
+
+    Raises
+    ------
+    InputError
+        No such file, a directory, a device or socket, too large, or unreadable.
+    """
+    import stat
+
+    shown = str(path)
+    try:
+        info = os.stat(path)
+    except FileNotFoundError:
+        raise InputError("no such file", file=shown) from None
+    except OSError as error:
+        raise InputError(f"cannot read: {error.strerror or error}", file=shown) from None
+    mode = info.st_mode
+    if stat.S_ISDIR(mode):
+        raise InputError(f"is a directory, not {what}", file=shown)
+    if not (stat.S_ISREG(mode) or stat.S_ISFIFO(mode)):
+        kind = "a device" if stat.S_ISCHR(mode) or stat.S_ISBLK(mode) else "not a regular file"
+        raise InputError(f"is {kind}, not {what}; give a file", file=shown)
+    if stat.S_ISREG(mode) and info.st_size > limit:
+        raise InputError(f"file is too large ({info.st_size} bytes; the limit is {limit})",
+                         file=shown)
+    try:
+        descriptor = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+    except OSError as error:
+        raise InputError(f"cannot read: {error.strerror or error}", file=shown) from None
+    try:
+        if hasattr(os, "set_blocking"):
+            os.set_blocking(descriptor, True)   # a writer exists or the read sees end-of-file
+        chunks, size = [], 0
+        while size <= limit:
+            chunk = os.read(descriptor, min(1 << 20, limit + 1 - size))
+            if not chunk:
+                break
+            chunks.append(chunk)
+            size += len(chunk)
+    except OSError as error:
+        raise InputError(f"cannot read: {error.strerror or error}", file=shown) from None
+    finally:
+        os.close(descriptor)
+    raw = b"".join(chunks)
+    if len(raw) > limit:
+        raise InputError(f"file is too large (more than {limit} bytes)", file=shown)
+    return raw
 
 
 def parse_document(text: str, file: str = "<string>") -> "Located":

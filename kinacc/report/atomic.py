@@ -23,7 +23,7 @@ import os
 import secrets
 import stat
 
-from ..core.errors import InputError
+from ..core.errors import InputError, OutputError, describe_os_error
 
 
 def _target(path) -> str:
@@ -88,6 +88,51 @@ def check_output_path(path, suffixes=None) -> str:
     return suffix
 
 
+def check_distinct(outputs: dict, inputs: dict) -> None:
+    """No output path is an input or another output.
+
+    Parameters
+    ----------
+    outputs : dict of str → path or None
+        Option → path (``{"--output": ..., "--plot": ...}``); None entries are ignored.
+    inputs : dict of str → path
+        What each input is (``{"the linkage file": path}``).
+
+    Raises
+    ------
+    InputError
+        Naming the option and what it would overwrite. Devices and pipes (``/dev/null``) may
+        be named more than once: nothing is replaced there.
+    """
+    seen = []
+    for option, path in outputs.items():
+        if path is None:
+            continue
+        for label, other in inputs.items():
+            if other is not None and _same(path, other):
+                raise InputError(f"{option} would overwrite {label}; give another file name",
+                                 file=os.fspath(path))
+        for other_option, other in seen:
+            if _same(path, other) and not _device(path):
+                raise InputError(f"{option} and {other_option} name the same file; each output "
+                                 "needs its own", file=os.fspath(path))
+        seen.append((option, path))
+
+
+def _same(a, b) -> bool:
+    if _target(a) == _target(b):
+        return True
+    try:
+        return os.path.samefile(a, b)
+    except OSError:
+        return False
+
+
+def _device(path) -> bool:
+    target = _target(path)
+    return os.path.exists(target) and not _is_regular(target)
+
+
 def _is_regular(path: str) -> bool:
     return stat.S_ISREG(os.stat(path).st_mode)
 
@@ -113,8 +158,13 @@ def atomic_write(path, writer, *, binary: bool = False, encoding: str = "utf-8")
     Raises
     ------
     InputError
-        The temporary file cannot be created, written or renamed (permission denied, no such
-        directory, disk full), naming ``path``.
+        The temporary file cannot be created (permission denied, no such directory).
+    OutputError
+        It cannot be written or renamed (disk full, an I/O error), naming ``path``.
+
+    A signal that ends the process (SIGTERM, SIGHUP, SIGINT) reaches the writer as an
+    exception (:func:`kinacc.cli.main` turns them into one), so the temporary file is removed
+    then too.
     """
     shown = os.fspath(path)
     target = _target(shown)
@@ -126,7 +176,7 @@ def atomic_write(path, writer, *, binary: bool = False, encoding: str = "utf-8")
             with open(target, mode, **text_args) as handle:
                 writer(handle)
         except OSError as error:
-            raise InputError(f"cannot write: {error.strerror or error}", file=shown) from None
+            raise OutputError(f"cannot write: {describe_os_error(error)}", file=shown) from None
         return
     folder = os.path.dirname(target) or "."
     permissions = stat.S_IMODE(os.stat(target).st_mode) if os.path.exists(target) else 0o666
@@ -148,6 +198,6 @@ def atomic_write(path, writer, *, binary: bool = False, encoding: str = "utf-8")
             os.unlink(temporary)
         except OSError:
             pass
-        if isinstance(error, OSError) and not isinstance(error, InputError):
-            raise InputError(f"cannot write: {error.strerror or error}", file=shown) from None
+        if isinstance(error, OSError):
+            raise OutputError(f"cannot write: {describe_os_error(error)}", file=shown) from None
         raise

@@ -36,8 +36,6 @@ class Request:
 
 
 def _prepare(request: Request):
-    import os
-
     from ..analysis import load
     from ..input.catalog import resolve
     from ..input.limits import check_intervals
@@ -51,13 +49,14 @@ def _prepare(request: Request):
         if request.plot_components:
             check_path(request.plot_components, "--plot-components")
     path = resolve(request.linkage)
+    from .atomic import check_distinct
+
+    check_distinct({"--output": request.output, "--plot": request.plot,
+                    "--plot-components": request.plot_components}, {"the linkage file": path})
     if request.output is not None:
         from .atomic import check_output_path
 
         check_output_path(request.output)
-        if os.path.isfile(path) and os.path.exists(request.output) and os.path.samefile(path, request.output):
-            raise InputError("--output is the linkage file itself; give another file name",
-                             file=request.output)
     linkage, motion = load(path)
     return linkage, motion
 

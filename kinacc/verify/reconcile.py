@@ -30,11 +30,17 @@ import numpy as np
 from ..analysis import Result
 from ..core.errors import InputError
 from ..core.record import frozen
-from ..input.source import suggest
+from ..input.source import clip, read_bounded, suggest
 from ..model.linkage import Linkage
 
 #: Largest CSV accepted (a table of 100,000 rows of ten columns is ~15 MB).
 MAX_FILE_BYTES = 50_000_000
+#: Largest number of columns of an export (a time column and one per pair; ten are usual).
+MAX_COLUMNS = 1_000
+#: Largest number of data lines (the grid of a motion has at most 1,000,001 instants).
+MAX_ROWS = 1_000_001
+#: Longest cell, in characters (a header such as ``JOINT_2.Acc.Mag [deg/s^2]`` needs ~40).
+MAX_CELL = 200
 #: Extra allowance, in units of the last printed digit, for the exporting program's own error.
 #: Half a unit: a program that prints d digits is taken to be accurate to about the last one.
 DEFAULT_SLACK = 0.5
@@ -63,7 +69,6 @@ LABELS = {"relative": "relative α", "reversed": "−α", "adams": "Adams-style 
           "magnitude": "|α|", "none": "none"}
 
 _NUMBER = re.compile(r"^[+-]?(?P<int>\d*)(?:\.(?P<frac>\d*))?(?:[eEdD](?P<exp>[+-]?\d+))?$")
-_UNIT = re.compile(r"^(?P<name>.*?)\s*[\[(](?P<unit>[^\[\]()]*)[\])]\s*$")
 _UNIT_WORDS = {
     "rad": ("rad/s^2", "rad/s**2", "rad/s²", "rad/s2", "rad/sec^2", "rad/sec²", "rad/sec**2"),
     "deg": ("deg/s^2", "deg/s**2", "deg/s²", "deg/s2", "deg/sec^2", "deg/sec²", "deg/sec**2",
@@ -203,12 +208,14 @@ def read_export(path: str, linkage: Linkage, mapping=None, unit: str | None = No
         name, cell_unit = _split_unit(cell, path, header_line, number)
         names.append(name)
         units.append(cell_unit)
+    first_of = {}
     for number, name in enumerate(names, 1):
         if not name:
             raise InputError(f"column {number} has no name", file=path, line=header_line)
-        if names.index(name) != number - 1:
-            raise InputError(f"column {number} '{name}' repeats column {names.index(name) + 1}",
+        if name in first_of:
+            raise InputError(f"column {number} '{clip(name)}' repeats column {first_of[name]}",
                              file=path, line=header_line)
+        first_of[name] = number
     time_index = _time_index(names, time_column, path, header_line)
     if units[time_index] not in (None, "s"):
         raise InputError(f"column {time_index + 1} '{names[time_index]}': time must be in s, "
@@ -276,19 +283,7 @@ def check_times(export: Export, grid) -> None:
 
 
 def _read_text(path: str) -> str:
-    if not os.path.exists(path):
-        raise InputError("no such file", file=path)
-    if os.path.isdir(path):
-        raise InputError("is a directory, not a CSV file", file=path)
-    size = os.path.getsize(path)
-    if size > MAX_FILE_BYTES:
-        raise InputError(f"file is too large ({size} bytes; the limit is {MAX_FILE_BYTES})",
-                         file=path)
-    try:
-        with open(path, "rb") as handle:
-            raw = handle.read()
-    except OSError as error:
-        raise InputError(f"cannot read: {error.strerror}", file=path) from None
+    raw = read_bounded(path, MAX_FILE_BYTES, "a CSV file")
     if b"\0" in raw:
         raise InputError("is a binary file, not a CSV table", file=path)
     try:
@@ -303,24 +298,46 @@ def _rows(text: str, path: str) -> list:
 
     Cells are stripped; empty cells after the last delimiter are dropped (a trailing comma).
     """
-    lines = text.splitlines()
-    first = next((line for line in lines if line.strip() and not line.lstrip().startswith("#")), "")
+    # line ends of any convention (CR only: classic Mac exports), read as one
+    text = text.replace("\r\n", "\n").replace("\r", "\n")
+    first = next((line for line in _lines(text) if line.strip()
+                  and not line.lstrip().startswith("#")), "")
     delimiter = max((",", ";", "\t"), key=first.count) if first else ","
     rows = []
     reader = csv.reader(io.StringIO(text), delimiter=delimiter, strict=True)
     try:
         for cells in reader:
             line = reader.line_num
+            if len(cells) > MAX_COLUMNS:
+                raise InputError(f"this line has {len(cells)} cells; the limit is {MAX_COLUMNS} "
+                                 "columns", file=path, line=line)
+            longest = max(cells, key=len, default="")
+            if len(longest) > MAX_CELL:
+                raise InputError(f"a cell of {len(longest)} characters ('{clip(longest)}'); the "
+                                 f"limit is {MAX_CELL}", file=path, line=line)
             if not any(c.strip() for c in cells) or cells[0].lstrip().startswith("#"):
                 continue
             cells = [c.strip() for c in cells]
             while cells and not cells[-1]:
                 cells.pop()
             rows.append((line, cells))
+            if len(rows) > MAX_ROWS + 1:
+                raise InputError(f"more than {MAX_ROWS} data lines (the limit)", file=path,
+                                 line=line)
     except csv.Error as error:
         raise InputError(f"not a readable CSV table: {error}", file=path,
                          line=reader.line_num) from None
     return rows
+
+
+def _lines(text: str):
+    """The lines of ``text``, one at a time (the first non-comment line is all that is needed)."""
+    start = 0
+    while start <= len(text):
+        end = text.find("\n", start)
+        end = len(text) if end < 0 else end
+        yield text[start:end]
+        start = end + 1
 
 
 def _is_number(cell: str) -> bool:
@@ -333,17 +350,35 @@ def _is_number(cell: str) -> bool:
 
 def _split_unit(cell: str, path, line, number):
     """``"1-2 [deg/s^2]"`` → ``("1-2", "deg")``; ``"time (s)"`` → ``("time", "s")``."""
-    match = _UNIT.match(cell)
-    if not match or not match.group("name").strip():
+    split = _unit_suffix(cell)
+    if split is None:
         return cell.strip(), None
-    word = match.group("unit").strip().replace(" ", "").lower()
+    name, written = split
+    word = written.strip().replace(" ", "").lower()
     if word in ("s", "sec", "seconds"):
-        return match.group("name").strip(), "s"
+        return name, "s"
     for unit, spellings in _UNIT_WORDS.items():
         if word in spellings:
-            return match.group("name").strip(), unit
-    raise InputError(f"column {number} '{cell}': unknown unit '{match.group('unit')}' (time "
+            return name, unit
+    raise InputError(f"column {number} '{clip(cell)}': unknown unit '{clip(written)}' (time "
                      "in s; accelerations in rad/s^2 or deg/s^2)", file=path, line=line)
+
+
+def _unit_suffix(cell: str):
+    """``"1-2 [deg/s^2]"`` → ``("1-2", "deg/s^2")``, or None without a bracketed suffix.
+
+    One pass from the end (a regular expression with a lazy name and optional spaces
+    backtracks quadratically on a cell of many spaces)."""
+    text = cell.rstrip()
+    if not text or text[-1] not in "])":
+        return None
+    opening = "[" if text[-1] == "]" else "("
+    start = text.rfind(opening)
+    inside = text[start + 1:-1]
+    if start < 0 or any(ch in inside for ch in "[]()"):
+        return None
+    name = text[:start].strip()
+    return (name, inside) if name else None
 
 
 def _time_index(names, time_column, path, line) -> int:
@@ -363,10 +398,13 @@ def _cell(text: str, path, line, number, name) -> float:
     if not text:
         raise InputError(f"column {number} '{name}' is empty", file=path, line=int(line))
     try:
-        last_digit(text)
+        try:
+            last_digit(text)
+        except OverflowError:  # 1e400: a number, not a finite one (said below)
+            pass
         value = float(text.replace("D", "E").replace("d", "e"))
     except ValueError:
-        raise InputError(f"column {number} '{name}': '{text}' is not a number", file=path,
+        raise InputError(f"column {number} '{name}': '{clip(text)}' is not a number", file=path,
                          line=int(line)) from None
     if not math.isfinite(value):
         raise InputError(f"column {number} '{name}': '{text}' is not a finite number", file=path,
