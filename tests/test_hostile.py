@@ -197,3 +197,317 @@ def test_singularity_locates_the_pole_to_the_resolution():
     # the earliest of several
     t, *_ = singularity(parse_expression("1/(t - 0.7) + 1/(t - 0.2)"), 0.0, 1.0)
     assert abs(t - 0.2) < 1e-9
+
+
+# --- 2. reads and work bounded ---------------------------------------------------------------
+def _seconds(function):
+    import time
+
+    start = time.perf_counter()
+    function()
+    return time.perf_counter() - start
+
+
+def test_reconcile_refuses_a_device_without_reading_it(tmp_path):
+    link = tmp_path / "export.csv"
+    link.symlink_to("/dev/zero")
+    line = one_error_line(run("reconcile", "fanuc", link), 2)
+    assert "is a device, not a CSV file" in line
+
+
+def test_a_named_pipe_without_writer_does_not_block(tmp_path):
+    """Real processes: open() of a FIFO blocks until a writer comes, unless O_NONBLOCK."""
+    import os
+    import subprocess
+    import sys
+
+    fifo = tmp_path / "export.csv"
+    os.mkfifo(fifo)
+    for args in (["reconcile", "fanuc", str(fifo)], ["solve", str(fifo)]):
+        done = subprocess.run([sys.executable, "-m", "kinacc", *args], capture_output=True,
+                              text=True, timeout=60, check=False)
+        assert done.returncode == 2 and "the file is empty" in done.stderr, done.stderr
+
+
+def test_a_linkage_through_a_pipe_is_read(tmp_path):
+    """Process substitution (a FIFO with a writer) still works: the read waits for the data."""
+    import os
+    import subprocess
+    import sys
+
+    fifo = tmp_path / "arm.yaml"
+    os.mkfifo(fifo)
+    text = (LINKAGES / "fanuc-200ib.yaml").read_bytes()
+    reader = subprocess.Popen([sys.executable, "-m", "kinacc", "solve", str(fifo), "--at", "1",
+                               "--format", "csv"], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    with open(fifo, "wb") as handle:  # blocks until the reader has opened it
+        handle.write(text)
+    out, err = reader.communicate(timeout=60)
+    assert reader.returncode == 0, err
+    assert out.decode().count("\n") == 7
+
+
+@pytest.mark.parametrize("header, message", [
+    ("t," + ",".join(f"c{i}" for i in range(100_000)), "cells; the limit is 1000 columns"),
+    ("t," + " " * 100_000 + "[deg/s^2]", "; the limit is 200"),
+    ("t,1-2,2-3,1-2", "column 4 '1-2' repeats column 2"),
+])
+def test_export_headers_are_parsed_in_linear_time(tmp_path, header, message):
+    path = tmp_path / "export.csv"
+    path.write_text(header + "\n0,1,2,3\n")
+    line = one_error_line(run("reconcile", "fanuc", path), 2)
+    assert message in line
+
+
+def test_wide_headers_cost_time_linear_in_their_width(tmp_path):
+    """The duplicate check and the unit split within the limits: 1,000 columns of 200
+    characters — the old quadratic checks took seconds at this size; measured, not asserted
+    as a time (only a loose bound against a hang)."""
+    path = tmp_path / "export.csv"
+    cells = [f"{'c' * 150}{i:04d} [deg/s^2]" for i in range(999)]
+    path.write_text("t," + ",".join(cells) + "\n")
+    seconds = _seconds(lambda: run("reconcile", "fanuc", path))
+    assert seconds < 30
+
+
+def test_the_linkage_size_is_bounded_before_rows_are_read(tmp_path, monkeypatch):
+    from kinacc.input import loader
+    from kinacc.input.limits import MAX_PAIRS
+
+    rows = "\n".join(f"    - [{i}, theta{i}, 0, 10, 0]" for i in range(1, MAX_PAIRS + 100))
+    path = write(tmp_path, f"""name: chain
+units: {{length: mm, angle: deg}}
+dh:
+  convention: distal
+  columns: [i, theta, d, a, alpha]
+  rows:
+{rows}
+motion:
+  time: {{start: 0, stop: 1, intervals: 10}}
+  inputs: {{}}
+""")
+    read = []
+    monkeypatch.setattr(loader, "_dh_row", lambda *a: read.append(a))
+    line = one_error_line(run("solve", path), 2)
+    assert f"key 'dh.rows': the linkage has {MAX_PAIRS + 98} pairs; the limit is {MAX_PAIRS}" in line
+    assert read == []
+
+
+def test_error_lines_are_bounded(tmp_path):
+    from kinacc.core.errors import MAX_MESSAGE
+
+    links = "\n".join(f"  - {{name: p{i}, type: R, joins: [l{i}, m{i}], axis: [0, 0, 1], "
+                      f"point: [0, 0, 0]}}" for i in range(150))
+    path = write(tmp_path, f"""name: scattered
+units: {{length: mm, angle: deg}}
+fixed: ground
+pairs:
+  - {{name: g, type: R, joins: [ground, a], axis: [0, 0, 1], point: [0, 0, 0]}}
+{links}
+motion:
+  time: {{start: 0, stop: 1, intervals: 10}}
+  inputs: {{g: 10*t}}
+""")
+    line = one_error_line(run("solve", path), 2)
+    assert "links 'l0', 'm0', 'l1', 'm1', 'l2', 'm2', 'l3', 'm3' and 292 more are not connected" in line
+    assert len(line) < 300
+    from kinacc.cli import printable
+
+    long = printable("x" * 10 * MAX_MESSAGE)   # any message, whatever made it
+    assert len(long) <= MAX_MESSAGE + 40 and long.endswith("(9000 more characters)")
+
+
+# --- 3. lost files ---------------------------------------------------------------------------
+@pytest.mark.parametrize("args, message", [
+    (["--plot", "{linkage}"], "would overwrite the linkage file"),
+    (["--plot", "{dir}/x.png", "-o", "{dir}/x.png"], "--plot and --output name the same file"),
+    (["--plot", "{dir}/x.png", "-o", "{dir}/./x.png"], "--plot and --output name the same file"),
+    (["-o", "{link}"], "--output would overwrite the linkage file"),
+])
+def test_an_output_path_may_not_be_an_input_or_another_output(tmp_path, args, message):
+    linkage = tmp_path / "four-bar.png"  # a suffix --plot accepts: only the path check stops it
+    linkage.write_text((LINKAGES / "planar-four-bar.yaml").read_text())
+    (tmp_path / "link.json").symlink_to(linkage)
+    before = linkage.read_bytes()
+    names = {"linkage": linkage, "dir": tmp_path, "link": tmp_path / "link.json"}
+    line = one_error_line(run("solve", linkage, *[a.format(**names) for a in args]), 2)
+    assert message in line
+    assert linkage.read_bytes() == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["four-bar.png", "link.json"]
+
+
+def test_compare_figures_must_differ(tmp_path):
+    path = tmp_path / "f.png"
+    line = one_error_line(run("compare", "four-bar", "--plot", path, "--plot-components", path), 2)
+    assert "--plot-components and --plot name the same file" in line
+
+
+# --- 4. signals ------------------------------------------------------------------------------
+def _start_long_run(tmp_path):
+    import os
+    import subprocess
+    import sys
+    import time
+
+    target = tmp_path / "long.json"
+    process = subprocess.Popen([sys.executable, "-m", "kinacc", "solve", "fanuc", "--format",
+                                "json", "--intervals", "400000", "-q", "-o", str(target)],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                               env={k: v for k, v in os.environ.items() if k != "KINACC_DEBUG"})
+    deadline = time.monotonic() + 60
+    while not [p for p in tmp_path.iterdir() if p.name.endswith(".tmp")]:
+        assert process.poll() is None and time.monotonic() < deadline, process.communicate()
+        time.sleep(0.05)
+    return process
+
+
+@pytest.mark.parametrize("signal_name, status", [("SIGINT", 130), ("SIGTERM", 143),
+                                                 ("SIGHUP", 129)])
+def test_a_signal_ends_the_run_cleanly_and_removes_the_temporary_file(tmp_path, signal_name,
+                                                                      status):
+    import signal
+
+    process = _start_long_run(tmp_path)
+    process.send_signal(getattr(signal, signal_name))
+    out, err = process.communicate(timeout=60)
+    assert process.returncode == status, err
+    assert err == "kinacc: interrupted\n" and out == ""
+    assert list(tmp_path.iterdir()) == []  # neither the temporary file nor a partial output
+
+
+def test_keyboard_interrupt_in_a_command_is_status_130(monkeypatch):
+    from kinacc import analysis
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(analysis, "analyse", interrupted)
+    result = run("compare", "four-bar", "--at", "0.1")
+    assert result.exit_code == 130 and result.stderr == "kinacc: interrupted\n"
+
+
+@pytest.mark.skipif(not __import__("os").path.exists("/dev/full"), reason="needs /dev/full")
+@pytest.mark.parametrize("fmt", ["table", "json", "csv"])
+def test_a_full_stdout_is_one_clear_line(fmt):
+    import subprocess
+    import sys
+
+    with open("/dev/full", "w") as full:
+        done = subprocess.run([sys.executable, "-m", "kinacc", "solve", "four-bar", "--format",
+                               fmt], stdout=full, stderr=subprocess.PIPE, text=True, timeout=60,
+                              check=False)
+    assert done.returncode == 1
+    assert done.stderr == "kinacc: error: cannot write the output: no space left on the device\n"
+
+
+def test_a_full_disk_with_output_is_status_1(tmp_path, monkeypatch):
+    import errno
+    import os
+
+    from kinacc.report import export
+
+    def full(*args, **kwargs):
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+    monkeypatch.setattr(export, "write_csv", full)
+    line = one_error_line(run("solve", "four-bar", "--format", "csv", "-o", tmp_path / "x.csv"), 1)
+    assert line.endswith("x.csv: cannot write: no space left on the device")
+    assert list(tmp_path.iterdir()) == []
+
+
+# --- 5 and 6. names --------------------------------------------------------------------------
+FOUR_BAR = """name: TITLE
+units: {length: mm, angle: deg}
+fixed: GROUND
+pairs:
+  - {name: CRANK_PAIR, type: R, joins: [GROUND, crank], axis: [0, 0, 1], point: [0, 0, 0]}
+  - {name: A, type: R, joins: [crank, coupler], axis: [0, 0, 1], point: [40, 0, 0]}
+  - {name: B, type: R, joins: [coupler, ROCKER], axis: [0, 0, 1],
+     point: [410/3, sqrt(6400 - (110/3)**2), 0]}
+  - {name: O4, type: R, joins: [GROUND2, ROCKER], axis: [0, 0, 1], point: [100, 0, 0]}
+motion:
+  time: {start: 0, stop: 1, intervals: 36}
+  inputs:
+    CRANK_PAIR: 360*t
+"""
+
+
+def four_bar(title="planar four-bar", crank="O2", ground="ground", rocker="rocker",
+             ground2=None):
+    return (FOUR_BAR.replace("TITLE", title).replace("CRANK_PAIR", crank)
+            .replace("GROUND2", ground2 or ground).replace("GROUND", ground)
+            .replace("ROCKER", rocker))
+
+
+@pytest.mark.parametrize("name, message", [
+    ('"[link=https://example.org]x[/link]"', "the character '[' is not allowed in a name"),
+    ('"[/bold]"', "the character '[' is not allowed in a name"),
+    ('"a\\tb"', "the name holds a space"),
+    ('"x\\u202Ey"', "the invisible or control character U+202E"),
+    ('"x\\u2066y"', "the invisible or control character U+2066"),
+    ('"$\\\\frac{a$"', "the character '$' is not allowed in a name"),
+    ('"=1+2"', "the character '=' is not allowed"),
+    ('"+1"', "the character '+' is not allowed"),
+    ('"@SUM(A1)"', "the character '@' is not allowed"),
+    ('"-1"', "a name may not start with '-'"),
+    ('"O2 "', "the name ends with a space"),
+    ('"a\\u200Bb"', "the invisible or control character U+200B"),
+    ('""', "the name is empty"),
+    ('"e\\u0301"', "is not in Unicode NFC form"),
+    ("x" * 65, "the name has 65 characters; the limit is 64"),
+])
+def test_pair_names_outside_the_character_set_are_refused_at_load(tmp_path, name, message):
+    path = write(tmp_path, four_bar(crank=name))
+    for command in ("solve", "compare", "branches", "check"):
+        line = one_error_line(run(command, path), 2)
+        assert "key 'pairs[0].name': pair name '" in line and message in line, line
+
+
+@pytest.mark.parametrize("name", ["0x1F", "012", "1_000", "1:30", ".inf", "on", "1e3", "0o17"])
+def test_names_are_the_text_as_written(tmp_path, name):
+    """YAML 1.1 number (and boolean) forms stay text: the CSV names the pair as the file."""
+    path = write(tmp_path, four_bar(crank=name, ground=name + "g"))
+    done = run("solve", path, "--at", "0.25", "--format", "csv")
+    assert done.exit_code == 0, done.output
+    assert done.stdout.splitlines()[1].split(",")[1] == name
+    table = run("compare", path, "--at", "0.25")
+    assert table.exit_code == 0 and f"\n{name} " in table.stdout
+
+
+def test_links_010_and_8_are_two_links(tmp_path):
+    """YAML 1.1 reads 010 as the octal 8: the two grounds were merged and this open chain
+    was solved as a four-bar, exit 0. As written they are two links: a serial chain."""
+    path = write(tmp_path, four_bar(ground="010", ground2="8"))
+    line = one_error_line(run("solve", path), 2)
+    assert "forward analysis of a serial chain drives every pair; missing: A, B, O4" in line
+    merged = write(tmp_path, four_bar(ground="010"), "merged.yaml")
+    assert run("solve", merged, "--format", "csv").exit_code == 0
+
+
+@pytest.mark.parametrize("a, b", [("O2", "o2"), ("ﬁx", "fix"), ("C2", "Ｃ2")])
+def test_look_alike_pair_names_are_refused(tmp_path, a, b):
+    path = write(tmp_path, four_bar(crank=a).replace("name: O4,", f"name: {b},"))
+    line = one_error_line(run("solve", path), 2)
+    assert f"pair name '{b}' looks like pair name '{a}'" in line
+
+
+def test_a_title_with_markup_and_tex_is_written_literally(tmp_path):
+    title = "[link=https://example.org]x[/link] $\\frac{a$ [/bold]"
+    path = write(tmp_path, four_bar(title=f"'{title}'"))
+    for command in (["compare", path, "--at", "0.1"], ["solve", path, "--at", "0.1"],
+                    ["compare", path]):
+        done = run(*command)
+        assert done.exit_code == 0, done.output
+        assert done.stdout.startswith(title), done.stdout[:200]
+    figure = tmp_path / "f.svg"
+    done = run("compare", path, "--plot", figure, "--intervals", "12")
+    assert done.exit_code == 0, done.output
+    assert figure.stat().st_size > 0
+
+
+@pytest.mark.parametrize("title, message", [
+    ('"x\\u202Ey"', "U+202E"), ('"a\\nb"', "a name must be on one line"), ('"  "', "the name is empty"),
+])
+def test_linkage_titles_are_one_printable_line(tmp_path, title, message):
+    line = one_error_line(run("solve", write(tmp_path, four_bar(title=title))), 2)
+    assert "key 'name'" in line and message in line, line

@@ -38,6 +38,7 @@ from ..model.motion import (
     TimeGrid,
 )
 from .limits import MAX_INTERVALS, check_pairs  # noqa: E402  (MAX_INTERVALS re-exported)
+from .names import first_look_alike, look_alike_message, title_problem
 from .source import Located, clip, read_document, suggest
 from .units import ANGLE, LENGTH, Units, split_unit
 from .values import PAIR_TYPES, expression, quantity, why_refused
@@ -74,6 +75,9 @@ def build(root: Located):
         raise root.error("missing key 'units' (e.g. units: {length: mm, angle: deg})")
     units = _units(top["units"])
     name = top["name"].text()
+    problem = title_problem(name)
+    if problem is not None:
+        raise top["name"].error(problem)
     for free_text in ("description", "source"):
         if free_text in top:
             top[free_text].scalar()  # one value (text), not a list or mapping
@@ -243,7 +247,8 @@ def _dh_row(row: Located, cells: dict, units: Units) -> dict:
     out = {"row": row, "variable": None, "theta_offset": 0.0, "d_offset": 0.0, "pitch": 0.0}
     for key in ("i", "name"):
         if key in cells:
-            out[key] = (cells[key].integer(minimum=0) if key == "i" else cells[key].text(), cells[key])
+            out[key] = (cells[key].integer(minimum=0) if key == "i"
+                        else cells[key].name("pair name"), cells[key])
     variables = {}
     for key, kind in (("theta", "angle"), ("d", "length")):
         cell = cells[key]
@@ -318,7 +323,7 @@ def _check_numbering(rows, cells, zero_row):
 
 def _pair_names(node, cells, n, loop):
     if node is not None:
-        names = [c.text() for c in node.sequence(length=n)]
+        names = [c.name("pair name") for c in node.sequence(length=n)]
     else:
         names = []
         for j, row in enumerate(cells):
@@ -332,6 +337,11 @@ def _pair_names(node, cells, n, loop):
             where = node.sequence()[j] if node is not None else cells[j]["row"]
             raise where.error(f"pair name '{clip(name)}' is used twice")
         seen[name] = j
+    alike = first_look_alike(names)
+    if alike is not None:
+        i, j = alike
+        where = node.sequence()[j] if node is not None else cells[j]["row"]
+        raise where.error(look_alike_message("pair name", names[i], names[j]))
     for j, row in enumerate(cells):
         if row["variable"] is None:
             raise row["row"].error("this row has no joint variable: put a name such as "

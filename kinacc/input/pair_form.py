@@ -25,7 +25,8 @@ import numpy as np
 from ..geometry.transform import from_rotation_translation, invert, screw_motion_z
 from ..model.linkage import Pair
 from .limits import check_pairs
-from .source import Located, suggest
+from .names import first_look_alike, look_alike_message
+from .source import Located, some, suggest
 from .values import PAIR_TYPES, quantity
 
 _PAIR_KEYS = ("name", "type", "joins", "axis", "point", "position", "pitch")
@@ -98,7 +99,7 @@ def pairs_linkage(pairs_node: Located, links_node, fixed_node, units, root: Loca
         if parent == child:
             raise entries["joins"].error(f"the pair joins link '{parent}' to itself; "
                                          "a pair joins two different links")
-        name = entries["name"].text() if "name" in entries else f"{parent}-{child}"
+        name = entries["name"].name("pair name") if "name" in entries else f"{parent}-{child}"
         if name in names:
             where = entries["name"] if "name" in entries else entries["joins"]
             raise where.error(f"pair name '{name}' is used twice (also pair {names[name] + 1}); "
@@ -126,6 +127,10 @@ def pairs_linkage(pairs_node: Located, links_node, fixed_node, units, root: Loca
         pairs.append(Pair(name=name, kind=kind, parent=parent, child=child, before=before,
                           after=invert(frame), pitch=pitch))
         reference[index] = q0
+    for what, listed in (("pair name", [p.name for p in pairs]), ("link", links)):
+        alike = first_look_alike(listed)
+        if alike is not None:
+            raise pairs_node.error(look_alike_message(what, listed[alike[0]], listed[alike[1]]))
     _check_connected(links, pairs, fixed, pairs_node)
     return pairs, links, fixed, reference
 
@@ -142,7 +147,7 @@ def _check_connected(links, pairs, fixed, where: Located) -> None:
                     frontier.append(b)
     lost = [link for link in links if link not in reached]
     if lost:
-        raise where.error(f"link{'s' if len(lost) > 1 else ''} {', '.join(map(repr, lost))} "
+        raise where.error(f"link{'s' if len(lost) > 1 else ''} {some(lost)} "
                           f"{'are' if len(lost) > 1 else 'is'} not connected to the fixed link "
                           f"'{fixed}' through any pair")
 
@@ -173,7 +178,4 @@ def _axis(node: Located, units, quantity) -> np.ndarray:
 
 
 def _link_name(node: Located) -> str:
-    value = node.scalar()
-    if isinstance(value, bool) or value is None or isinstance(value, float):
-        raise node.error(f"expected a link name; got {value!r}")
-    return str(value)
+    return node.name("link name")

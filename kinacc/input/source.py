@@ -370,6 +370,22 @@ class Located:
                              f"{suggest(value, choices, listing=False)}")
         return value
 
+    def name(self, what: str = "name") -> str:
+        """A pair or link name: the scalar's text as written (``010`` is ``'010'``, not 8),
+        checked against the character set of :mod:`kinacc.input.names`."""
+        from .names import name_problem
+
+        if not isinstance(self.node, yaml.ScalarNode):
+            raise self.error(f"expected a {what}; got {self._describe()}")
+        value = self.scalar()  # tags, control characters
+        if value is None:
+            raise self.error(f"expected a {what}; got nothing (null)")
+        text = self.node.value
+        problem = name_problem(text)
+        if problem is not None:
+            raise self.error(f"{what} '{clip(text)}': {problem}")
+        return text
+
     def integer(self, minimum: int | None = None, maximum: int | None = None) -> int:
         """A whole number. A quoted one (``"12"``) is text, not a number, and is refused."""
         value = self.scalar()
@@ -411,9 +427,9 @@ class Located:
             raise where.error("a key must be a name; got a list or mapping (a stray '?' or "
                               "'[' before a key?)")
         key = where.scalar()
-        if not isinstance(key, (str, int)) or isinstance(key, bool):
+        if key is None or not isinstance(key, (str, int, float, bool)):
             raise where.error(f"a key must be a name; got {_type_name(key, key_node.value)}")
-        return key
+        return key_node.value  # as written: the key 010 names the pair '010', not 8
 
 
 def finite(value: float, where: Located) -> float:
@@ -428,6 +444,14 @@ def clip(text: str, limit: int = 40) -> str:
     key or name of a megabyte read from a file cannot flood the terminal."""
     text = str(text)
     return text if len(text) <= limit else text[:limit] + "…"
+
+
+def some(items, limit: int = 8) -> str:
+    """``'a', 'b', 'c'`` — at most ``limit`` of ``items`` quoted, then how many more."""
+    items = [f"'{clip(item)}'" for item in items]
+    if len(items) <= limit:
+        return ", ".join(items)
+    return ", ".join(items[:limit]) + f" and {len(items) - limit} more"
 
 
 def suggest(word: str, choices, listing: bool = True) -> str:

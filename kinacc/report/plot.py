@@ -171,13 +171,19 @@ def compare_figure(history, marks=None, display: Display = Display()):
     return figure
 
 
+def plain_text(text: str) -> str:
+    """``text`` as matplotlib draws it literally: a ``$`` would start TeX mathtext (the
+    linkage's name is the user's text; pair and link names cannot hold ``$``)."""
+    return text.replace("$", r"\$")
+
+
 def _heading(figure, title: str, handles, ncols=None) -> None:
     """The title naming the linkage, with the legend under it, above the panels.
 
     (A titled legend rather than ``suptitle`` + legend: constrained layout stacks those two
     on top of each other.)"""
     figure.legend(handles=handles, loc="outside upper center", ncols=ncols or len(handles),
-                  fontsize=8.5, frameon=False, title=title,
+                  fontsize=8.5, frameon=False, title=plain_text(title),
                   title_fontproperties={"size": 12, "weight": "bold"})
 
 
