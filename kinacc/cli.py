@@ -52,9 +52,10 @@ def analysis_options(command):
                                 "(the branch is followed along it).")(command)
     command = click.option("--format", "fmt", type=click.Choice(FORMATS), default="table",
                            show_default=True, help="table for people; json or csv for programs.")(command)
-    command = click.option("--at", "at", type=float, multiple=True, metavar="T",
-                           help="Report this instant (s); repeatable. Default: every grid instant. "
-                                "Instants off the grid are computed exactly.")(command)
+    command = click.option("--at", "at", type=InstantType(), multiple=True, metavar="T",
+                           help="Report this instant (s; a number or an expression such as "
+                                "2*pi); repeatable. Default: every grid instant. Instants off "
+                                "the grid are computed exactly.")(command)
     command = click.option("--allow-branch-switch", "allow_switch", is_flag=True,
                            help="Where the motion passes through a singular configuration "
                                 "from the branch to another, continue on the other and say so "
@@ -79,6 +80,24 @@ def parse_branch(text):
             raise click.BadParameter("a branch index is 0 or more", param_hint="--branch")
         return Branch(index=index)
     return Branch(name=text)
+
+
+class InstantType(click.ParamType):
+    """``--at``: a number or a constant expression (``2*pi``), parsed as the files are
+    (:func:`kinacc.input.values.parse_instant`); the value keeps the text as typed."""
+
+    name = "T"
+
+    def convert(self, value, param, ctx):
+        from .core.errors import InputError
+        from .input.values import parse_instant
+
+        if isinstance(value, float):
+            return value
+        try:
+            return parse_instant(str(value))
+        except InputError as error:
+            self.fail(error.args[0].removeprefix(f"--at {str(value).strip()}: "), param, ctx)
 
 
 class ScaleType(click.ParamType):
@@ -145,10 +164,31 @@ class _Kinacc(click.Group):
 
             gc.set_threshold(GC_YOUNG_THRESHOLD, *gc.get_threshold()[1:])
             _catch_signals()
-        try:
+        if options.get("standalone_mode") is False:  # a program handles click's exceptions
             return super().main(args, *more, **options)
+        options.pop("standalone_mode", None)
+        try:
+            status = super().main(args, *more, standalone_mode=False, **options)
+        except click.ClickException as error:
+            _usage_error(error)
+        except click.exceptions.Abort:  # click's name for Ctrl-C while it parses
+            _interrupted(KeyboardInterrupt())
         except (Interrupted, KeyboardInterrupt) as stop:
             _interrupted(stop)
+        raise SystemExit(status if isinstance(status, int) else 0)
+
+
+def _usage_error(error) -> None:
+    """A usage error on one line, like every other error (click prints four: Usage, Try,
+    a blank line, Error): the problem and where the help is."""
+    command = getattr(getattr(error, "ctx", None), "command_path", None) or "kinacc"
+    message = printable(error.format_message()).rstrip(".")
+    hint = f" (see '{command} --help')" if isinstance(error, click.UsageError) else ""
+    try:
+        click.echo(f"kinacc: error: {message}{hint}", err=True)
+    except OSError:
+        pass
+    raise SystemExit(error.exit_code)
 
 
 class Interrupted(BaseException):
@@ -360,8 +400,9 @@ Examples:
 
 @main.command(epilog=EPILOG_BRANCHES)
 @click.argument("linkage", metavar="NAME|FILE")
-@click.option("--at", "at", type=float, default=None, metavar="T",
-              help="The instant (s); default: the start of the motion.")
+@click.option("--at", "at", type=InstantType(), default=None, metavar="T",
+              help="The instant (s; a number or an expression such as pi/3); default: the "
+                   "start of the motion.")
 @click.option("--format", "fmt", type=click.Choice(("table", "json")), default="table",
               show_default=True)
 def branches(linkage, at, fmt):
@@ -369,8 +410,12 @@ def branches(linkage, at, fmt):
     with errors_to_status():
         from .analysis import branches as branch_listing
         from .analysis import load
+        from .input.values import within_range
 
-        listing = branch_listing(*load(linkage), at=at)
+        model, motion = load(linkage)
+        if at is not None:
+            at = _in_file(lambda: within_range(at, motion.grid), model.source)
+        listing = branch_listing(model, motion, at=at)
         if fmt == "json":
             import json
 
@@ -406,6 +451,18 @@ def examples(name, show):
         click.echo(describe(path))
         click.echo(f"file: {path}")
         click.echo(f"start from a copy: kinacc examples {name} --show > my-linkage.yaml")
+
+
+def _in_file(function, path):
+    """``function()``; an input error without a file (``--at`` outside ``motion.time``)
+    names the linkage file."""
+    from .core.errors import InputError
+
+    try:
+        return function()
+    except InputError as error:
+        error.file = error.file or path
+        raise
 
 
 class errors_to_status:

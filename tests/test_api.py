@@ -146,7 +146,7 @@ def test_examples_show_prints_the_file_byte_for_byte(name, stem, tmp_path):
     (("examples", "fanu"), "kinacc: error: 'fanu' is not a shipped example (did you mean 'fanuc'?)"),
     (("examples", "../linkages/fanuc-200ib"), "kinacc: error: '../linkages/fanuc-200ib' is not a "
                                               "shipped example"),
-    (("examples", "--show"), "Error: --show needs the NAME of an example"),
+    (("examples", "--show"), "kinacc: error: --show needs the NAME of an example"),
 ])
 def test_examples_refuses_what_is_not_an_example(args, message):
     result = run(*args)

@@ -24,6 +24,13 @@ def check_pairs(count: int, where) -> None:
         raise where.error(f"the linkage has {count} pairs; the limit is {MAX_PAIRS}")
 
 
+#: Largest |start| and |stop| of a motion's time range, s (about 32 years).
+MAX_TIME = 1e9
+#: Shortest time span, s, and shortest relative to the instants' size (so that the grid's
+#: instants, the finite differences of ``check`` and the smoothness proof stay distinct).
+MIN_SPAN = 1e-9
+
+
 def check_intervals(intervals):
     """``--intervals`` within :data:`MAX_INTERVALS`, else a one-line input error."""
     if intervals is not None and intervals > MAX_INTERVALS:

@@ -37,7 +37,7 @@ from ..model.motion import (
     PoseMotion,
     TimeGrid,
 )
-from .limits import MAX_INTERVALS, check_pairs  # noqa: E402  (MAX_INTERVALS re-exported)
+from .limits import MAX_INTERVALS, MAX_TIME, MIN_SPAN, check_pairs  # noqa: E402
 from .names import first_look_alike, look_alike_message, title_problem
 from .source import Located, clip, read_document, suggest
 from .units import ANGLE, LENGTH, Units, split_unit
@@ -433,8 +433,14 @@ def _grid(node: Located, units: Units) -> TimeGrid:
     start = quantity(entries["start"], "number", units)
     stop = quantity(entries["stop"], "number", units)
     intervals = entries["intervals"].integer(minimum=1, maximum=MAX_INTERVALS)
+    for key, value in (("start", start), ("stop", stop)):
+        if abs(value) > MAX_TIME:
+            raise entries[key].error(f"{key} {value:g} s is beyond the limit of ±{MAX_TIME:g} s")
     if not stop > start:
         raise entries["stop"].error(f"stop ({stop:g}) must be after start ({start:g})")
+    if stop - start < MIN_SPAN * max(1.0, abs(start), abs(stop)):
+        raise entries["stop"].error(f"the motion lasts {stop - start:g} s, less than the "
+                                    f"limit of {MIN_SPAN:g} s (relative to the instants' size)")
     return TimeGrid(start, stop, intervals)
 
 

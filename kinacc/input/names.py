@@ -16,7 +16,7 @@ would read as one.
 
 from __future__ import annotations
 
-import unicodedata
+import string
 
 #: Longest pair or link name, in characters.
 MAX_NAME = 64
@@ -28,6 +28,10 @@ NAME_CHARACTERS = ("letters, digits and " + " ".join(PUNCTUATION)
 #: Longest linkage name (the title of tables and figures).
 MAX_TITLE = 200
 
+_ASCII_NAME = frozenset(string.ascii_letters + string.digits + PUNCTUATION)
+# (unicodedata is imported only for names beyond ASCII: a JSON or CSV run of an ASCII file
+# never loads it; see tests/test_startup.py)
+
 
 def name_problem(text: str) -> str | None:
     """Why ``text`` is not a valid pair or link name, or None if it is."""
@@ -35,6 +39,10 @@ def name_problem(text: str) -> str | None:
         return "the name is empty"
     if len(text) > MAX_NAME:
         return f"the name has {len(text)} characters; the limit is {MAX_NAME}"
+    if text.isascii() and _ASCII_NAME.issuperset(text):
+        return f"a name may not start with '-' ({NAME_CHARACTERS})" if text[0] == "-" else None
+    import unicodedata
+
     for ch in text:
         category = unicodedata.category(ch)
         if category[0] in "LMN" or ch in PUNCTUATION:
@@ -56,6 +64,10 @@ def name_problem(text: str) -> str | None:
 
 def look_alike_key(text: str) -> str:
     """Names with the same key read as one (case, compatibility forms)."""
+    if text.isascii():
+        return text.lower()
+    import unicodedata
+
     return unicodedata.normalize("NFKC", text).casefold()
 
 
@@ -65,6 +77,10 @@ def title_problem(text: str) -> str | None:
         return "the name is empty"
     if len(text) > MAX_TITLE:
         return f"the name has {len(text)} characters; the limit is {MAX_TITLE}"
+    if text.isascii() and text.isprintable():
+        return None
+    import unicodedata
+
     for ch in text:
         if unicodedata.category(ch) in ("Cf", "Cc", "Cs", "Co", "Cn", "Zl", "Zp"):
             return (f"the name holds the invisible or control character U+{ord(ch):04X}; "

@@ -103,3 +103,64 @@ def _parses(text: str) -> bool:
     except ExpressionError:
         return False
     return True
+
+
+#: An instant this close to an end of the motion's time range (relative to the span) is that
+#: end: ``--at 1.0000000001`` on a motion over [0, 1] s is 1, not outside it.
+EDGE_TOLERANCE = 1e-9
+
+
+class Instant(float):
+    """A ``--at`` instant (s) that remembers the text it was typed as, for messages."""
+
+    text: str
+
+    def __new__(cls, value: float, text: str):
+        instant = super().__new__(cls, value)
+        instant.text = text
+        return instant
+
+
+def parse_instant(text: str) -> Instant:
+    """``--at`` text → :class:`Instant`: a number or a constant expression (``2*pi``,
+    ``pi/3``), by the parser the files use.
+
+    Raises
+    ------
+    InputError
+        Not a constant expression, or not finite; the message shows the text as typed.
+    """
+    from ..core.errors import InputError
+
+    shown = str(text).strip()
+    try:
+        value = constant_value(shown)
+    except ExpressionError as error:
+        raise InputError(f"--at {shown}: {why_refused(shown, error)}") from None
+    if not math.isfinite(value):
+        raise InputError(f"--at {shown}: expected a finite instant")
+    return Instant(value, shown)
+
+
+def within_range(instant, grid) -> float:
+    """``instant`` inside ``grid``'s time range, an instant within :data:`EDGE_TOLERANCE` of
+    the span beyond an end moved onto it.
+
+    Raises
+    ------
+    InputError
+        Outside the range (key ``motion.time``), with the instant as typed.
+    """
+    from ..core.errors import InputError
+
+    slack = EDGE_TOLERANCE * (grid.stop - grid.start)
+    t = float(instant)
+    if grid.start - slack <= t < grid.start:
+        return Instant(grid.start, getattr(instant, "text", f"{t:g}"))
+    if grid.stop < t <= grid.stop + slack:
+        return Instant(grid.stop, getattr(instant, "text", f"{t:g}"))
+    if not grid.start <= t <= grid.stop:
+        shown = getattr(instant, "text", f"{t:g}")
+        raise InputError(f"--at {shown} is outside the motion's time range "
+                         f"[{grid.start:g}, {grid.stop:g}] s", key="motion.time")
+    return instant

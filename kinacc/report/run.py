@@ -58,7 +58,14 @@ def _prepare(request: Request):
 
         check_output_path(request.output)
     linkage, motion = load(path)
-    return linkage, motion
+    if request.at:
+        from dataclasses import replace
+
+        from ..input.values import within_range
+
+        at = _located(lambda: tuple(within_range(t, motion.grid) for t in request.at), path)
+        request = replace(request, at=at)
+    return linkage, motion, request
 
 
 def _located(function, path):
@@ -136,7 +143,7 @@ def _emit(request: Request, result, tables, points=()) -> None:
 
 def compare(request: Request) -> None:
     """``kinacc compare``: per-instant tables with ``--at``, else the whole-motion summary."""
-    linkage, motion = _prepare(request)
+    linkage, motion, request = _prepare(request)
     want_history = bool(request.plot or request.plot_components)
     stream = request.fmt != "table" and not want_history
     result, history = _analyse(request, linkage, motion, want_history, stream)
@@ -163,7 +170,7 @@ def compare(request: Request) -> None:
 
 def solve(request: Request) -> None:
     """``kinacc solve``: pair positions, velocities, accelerations, and ``--points``."""
-    linkage, motion = _prepare(request)
+    linkage, motion, request = _prepare(request)
     specs = ()
     if request.points:
         if request.fmt == "csv":
