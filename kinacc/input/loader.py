@@ -14,8 +14,11 @@ Every error names the file, line and key (:mod:`kinacc.input.source`).
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
+from ..core.errors import AnalysisError
 from ..geometry.transform import (
     from_rotation_translation,
     orthonormality_error,
@@ -109,7 +112,28 @@ def build(root: Located):
     if "tool" in top and linkage.is_closed:
         raise top["tool"].error("a closed linkage has no end-effector tool; remove 'tool'")
     motion = _motion(top["motion"], linkage, units, reference)
+    length = _motion_length(linkage, motion)
+    if length > 0.0:
+        linkage = replace(linkage, motion_length=length)
     return linkage, motion
+
+
+def _motion_length(linkage: Linkage, motion: Motion) -> float:
+    """The largest prescribed length at the motion's start, middle and end (0 if none can be
+    evaluated there: the analysis reports an undefined expression itself)."""
+    t = np.array([motion.grid.start, 0.5 * (motion.grid.start + motion.grid.stop),
+                  motion.grid.stop])
+    scaled = [s for i, s in motion.inputs.items() if linkage.pairs[i].kind == "P"]
+    if motion.pose is not None:
+        scaled += list(motion.pose.position)
+    largest = 0.0
+    for s in scaled:
+        try:
+            values = s.jet(t)[0]
+        except AnalysisError:
+            continue
+        largest = max(largest, float(np.max(np.abs(values))))
+    return largest if np.isfinite(largest) else 0.0
 
 
 # --- units and quantities ----------------------------------------------------------------

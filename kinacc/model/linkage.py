@@ -104,6 +104,10 @@ class Linkage:
     reference : tuple of float or None
         The configuration the file draws (``pairs:`` form): each pair's value in it, in file
         order; every loop closes there by construction. None for a DH table.
+    motion_length : float
+        The largest length the motion prescribes (slides of driven P pairs, the end-effector's
+        position) at its start, middle and end: what sets the length scale of a linkage with
+        no constant offsets (a gantry of P pairs through one point).
     """
 
     name: str
@@ -115,6 +119,7 @@ class Linkage:
     tool: np.ndarray = field(default_factory=lambda: np.eye(4))
     source: str = "<memory>"
     reference: tuple | None = None
+    motion_length: float = 0.0
 
     # --- the graph, derived once -------------------------------------------------------
     def __post_init__(self):
@@ -165,14 +170,17 @@ class Linkage:
 
     @cached_property
     def length_scale(self) -> float:
-        """A characteristic length: the sum of the constant offsets (never below 1e-9).
+        """A characteristic length: the sum of the constant offsets, or the largest length the
+        motion prescribes if that is larger (:attr:`motion_length`); one length unit if both
+        are zero.
 
         Pose errors are weighted by it so that millimetres and radians balance in Newton steps
-        and condition numbers are dimensionless.
+        and condition numbers are dimensionless; every length tolerance is relative to it.
         """
         total = sum(np.linalg.norm(p.before[:3, 3]) + np.linalg.norm(p.after[:3, 3])
                     for p in self.pairs) + np.linalg.norm(self.tool[:3, 3])
-        return float(max(total, 1e-9))
+        scale = float(max(total, self.motion_length))
+        return scale if scale > 0.0 else 1.0
 
 
 def _spanning_tree(links, pairs, fixed):

@@ -58,3 +58,15 @@ class Tolerances:
 
 
 DEFAULT = Tolerances()
+
+
+#: Closed-form solutions reproduce the target pose to this many radians and, for positions,
+#: to :data:`POSE_LENGTH_RELATIVE` times the linkage's length scale: ~1e4 ulps whatever the
+#: unit or the size (a FANUC in mm, in nm or ×1e12 alike; an absolute 1e-9 refused the latter).
+POSE_ANGLE = 1e-9
+POSE_LENGTH_RELATIVE = 1e-12
+
+
+def pose_position_tolerance(length_scale: float) -> float:
+    """Largest accepted position error of a closed-form solution, file length units."""
+    return POSE_LENGTH_RELATIVE * length_scale

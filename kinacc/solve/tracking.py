@@ -506,7 +506,7 @@ def _refine(arm, motion, t, cand, slots, k, tol):
 def _verify(arm, t, Q, pose, chain=None):
     """Check (and polish) the followed solutions; each must reproduce its pose."""
     position, rotation = wrist.pose_errors(arm, Q, pose, chain)
-    bad = np.flatnonzero(~((position <= wrist.POSE_TOLERANCE) & (rotation <= wrist.POSE_TOLERANCE)))
+    bad = np.flatnonzero(~((position <= arm.position_tolerance) & (rotation <= wrist.POSE_TOLERANCE)))
     if bad.size:
         fixed, ok = _polish_rows(arm, Q[bad], pose[bad])
         Q = Q.copy()
@@ -514,7 +514,8 @@ def _verify(arm, t, Q, pose, chain=None):
         if not np.all(ok):
             k = int(bad[np.argmin(ok)])
             raise AnalysisError("the closed-form solution on the branch does not reproduce the "
-                                f"pose to {wrist.POSE_TOLERANCE:g} (a singular configuration)",
+                                f"pose to {arm.position_tolerance:.3g} {arm.linkage.length_unit} "
+                                f"and {wrist.POSE_TOLERANCE:g} rad (a singular configuration)",
                                 t=float(t[k]))
     return Q
 
@@ -525,7 +526,7 @@ def _polish_rows(arm, q, pose):
     for _ in range(wrist.POLISH_STEPS):
         q = wrist.wrap_angles(wrist._polish(arm, q, pose))
         position, rotation = wrist.pose_errors(arm, q, pose)
-        ok = (position <= wrist.POSE_TOLERANCE) & (rotation <= wrist.POSE_TOLERANCE)
+        ok = (position <= arm.position_tolerance) & (rotation <= wrist.POSE_TOLERANCE)
         if np.all(ok):
             break
     return q, ok

@@ -58,10 +58,12 @@ from ..geometry.transform import invert
 from ..model.linkage import Linkage
 from .equations import Problem
 from .kinematics import pair_axes
+from .tolerances import POSE_ANGLE, pose_position_tolerance
 
-#: Every solution reproduces the target pose to this, in the file's length unit and in rad
-#: (~1e4 ulps of a 1 m reach in mm): a solution, not an approximation of one.
-POSE_TOLERANCE = 1e-9
+#: Every solution reproduces the target orientation to this, rad, and its position to
+#: :func:`~kinacc.solve.tolerances.pose_position_tolerance` of the length scale (~1e4 ulps):
+#: a solution, not an approximation of one.
+POSE_TOLERANCE = POSE_ANGLE
 #: Newton polishing steps at most, for candidates whose pose error exceeds POSE_TOLERANCE
 #: (the closed form is exact to rounding; near a singular pose it loses ~half the digits and
 #: Newton, quadratic or at worst linear there, recovers them in 1–3 steps).
@@ -128,6 +130,11 @@ class WristArm:
     @property
     def linkage(self) -> Linkage:
         return self.problem.linkage
+
+    @property
+    def position_tolerance(self) -> float:
+        """Largest position error of a solution (file length unit), relative to the size."""
+        return pose_position_tolerance(self.length_scale)
 
 
 # --- detection ---------------------------------------------------------------------------
@@ -681,7 +688,7 @@ def solve(arm: WristArm, pose, tolerance: float = POSE_TOLERANCE):
         if todo.size == 0:
             break
         position, rotation = pose_errors(arm, flat[todo], poses[todo])
-        ok = (position <= tolerance) & (rotation <= tolerance)
+        ok = (position <= tolerance * (arm.position_tolerance / POSE_ANGLE)) & (rotation <= tolerance)
         good[todo[ok]] = True
         todo = todo[~ok]
         if step == POLISH_STEPS or todo.size == 0:
