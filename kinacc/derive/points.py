@@ -23,7 +23,7 @@ import re
 
 import numpy as np
 
-from ..core.errors import InputError
+from ..core.errors import AnalysisError, InputError
 from ..core.record import frozen
 from ..geometry.screw import point_acceleration, point_velocity
 from ..solve.kinematics import link_poses
@@ -57,6 +57,12 @@ class PointMotion:
     position: np.ndarray      # (N, 3), length unit
     velocity: np.ndarray      # (N, 3), length unit / s
     acceleration: np.ndarray  # (N, 3), length unit / s²
+
+
+#: A point given by coordinates is at most this many times the linkage's length scale from
+#: its link's origin (a point of the linkage, not of the solar system: 1.7e308 overflowed to
+#: NaN in the JSON).
+MAX_POINT_DISTANCE = 1e6
 
 
 def _split(text: str):
@@ -117,6 +123,11 @@ def parse_points(values, linkage) -> tuple:
                 if local.shape != (3,) or not np.all(np.isfinite(local)):
                     raise InputError(f"--points {item}: expected three numbers in the brackets, "
                                      f"e.g. O{match.group('link')}+[0,0,80]")
+                reach = MAX_POINT_DISTANCE * linkage.length_scale
+                if np.max(np.abs(local)) > reach:
+                    raise InputError(f"--points {item}: the point is more than {reach:.3g} "
+                                     f"{linkage.length_unit} from its link's origin (the limit "
+                                     f"is {MAX_POINT_DISTANCE:g} × the linkage's size)")
             specs.append(PointSpec(item, match.group("link"), local))
     return tuple(specs)
 
@@ -139,5 +150,12 @@ def point_motions(result, specs) -> list:
         pose = poses[spec.link]
         P = pose[:, :3, :3] @ spec.local + pose[:, :3, 3]
         V, A_R = result.twists[spec.link], result.accelerations[spec.link]
-        out.append(PointMotion(spec, P, point_velocity(V, P), point_acceleration(V, A_R, P)))
+        motion = PointMotion(spec, P, point_velocity(V, P), point_acceleration(V, A_R, P))
+        for what, values in (("position", motion.position), ("velocity", motion.velocity),
+                             ("acceleration", motion.acceleration)):
+            bad = ~np.isfinite(values).all(axis=-1)
+            if bad.any():
+                raise AnalysisError(f"the {what} of point {spec.name} is not a finite number",
+                                    t=float(result.t[int(np.argmax(bad))]))
+        out.append(motion)
     return out

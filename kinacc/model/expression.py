@@ -88,6 +88,11 @@ MAX_DEPTH = 50
 """Deepest accepted nesting of operators and calls in the syntax tree."""
 
 MAX_EXPONENT = 100.0
+
+#: Longest path through an expression's tree (a flat chain ``a + b + …`` is one nesting
+#: level but one tree level per operator): it bounds the recursion of compiling, evaluating
+#: and proving it smooth well below Python's stack limit.
+MAX_CHAIN = 200
 """Largest accepted magnitude of a constant exponent."""
 
 CONSTANTS = {"pi": math.pi, "e": math.e}
@@ -987,17 +992,36 @@ class _Compiler:
         return built
 
 
+_ADDITIVE = (ast.Add, ast.Sub)
+_MULTIPLICATIVE = (ast.Mult, ast.Div)
+
+
+def _same_chain(parent, child) -> bool:
+    """``child`` continues ``parent``'s flat chain: ``a + b - c`` is one level, not three
+    (Python's tree nests a left-associative chain one level per operator)."""
+    if not (isinstance(parent, ast.BinOp) and isinstance(child, ast.BinOp)
+            and child is parent.left):
+        return False
+    return any(isinstance(parent.op, group) and isinstance(child.op, group)
+               for group in (_ADDITIVE, _MULTIPLICATIVE))
+
+
 def _check_depth(tree) -> None:
-    """Reject trees nested deeper than MAX_DEPTH, iteratively (no recursion)."""
-    stack = [(tree, 0)]
+    """Reject trees nested deeper than MAX_DEPTH, iteratively (no recursion). A flat chain
+    of ``+ -`` or of ``* /`` is one level (its length is bounded by MAX_LENGTH)."""
+    stack = [(tree, 0, 0)]
     while stack:
-        node, depth = stack.pop()
+        node, depth, height = stack.pop()
         if depth > MAX_DEPTH:
             raise ExpressionError(
                 f"expression is nested too deeply (more than {MAX_DEPTH} levels)")
+        if height > MAX_CHAIN:
+            raise ExpressionError(f"expression has more than {MAX_CHAIN} operations in a row "
+                                  "(a sum or product of that many terms); split it")
         for child in ast.iter_child_nodes(node):
             if not isinstance(child, _NOT_EXPR):
-                stack.append((child, depth + 1))
+                stack.append((child, depth if _same_chain(node, child) else depth + 1,
+                              height + 1))
 
 
 def _compile(text, variable: str | None, allow_unknown: bool):
