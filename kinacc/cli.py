@@ -181,7 +181,8 @@ class _Kinacc(click.Group):
 def _usage_error(error) -> None:
     """A usage error on one line, like every other error (click prints four: Usage, Try,
     a blank line, Error): the problem and where the help is."""
-    command = getattr(getattr(error, "ctx", None), "command_path", None) or "kinacc"
+    path = (getattr(getattr(error, "ctx", None), "command_path", None) or "kinacc").split(" ", 1)
+    command = " ".join(["kinacc", *path[1:]])  # as typed, also under python -m kinacc
     message = printable(error.format_message()).rstrip(".")
     hint = f" (see '{command} --help')" if isinstance(error, click.UsageError) else ""
     try:

@@ -511,3 +511,196 @@ def test_a_title_with_markup_and_tex_is_written_literally(tmp_path):
 def test_linkage_titles_are_one_printable_line(tmp_path, title, message):
     line = one_error_line(run("solve", write(tmp_path, four_bar(title=title))), 2)
     assert "key 'name'" in line and message in line, line
+
+
+# --- 7. tolerances relative to the linkage's scale -------------------------------------------
+def _scaled_fanuc(factor: float) -> str:
+    text = (LINKAGES / "fanuc-200ib.yaml").read_text(encoding="utf-8")
+    for old, new in (("theta1,  350, 150,", f"theta1,  {350 * factor:g}, {150 * factor:g},"),
+                     ("theta2,  0,   250,", f"theta2,  0,   {250 * factor:g},"),
+                     ("theta3,  0,   75,", f"theta3,  0,   {75 * factor:g},"),
+                     ("theta4,  290, 0,", f"theta4,  {290 * factor:g}, 0,"),
+                     ("theta6,  80,", f"theta6,  {80 * factor:g},"),
+                     ("position: [300 + 50*sin(t), 200, 650 + 50*cos(t)]",
+                      (f"position: [{factor:g}*(300 + 50*sin(t)), {factor:g}*200, "
+                       f"{factor:g}*(650 + 50*cos(t))]"))):
+        assert old in text
+        text = text.replace(old, new)
+    return text
+
+
+@pytest.mark.parametrize("factor", [1e6, 1e12, 1e-6])
+def test_a_scaled_fanuc_gives_the_same_angles(tmp_path, factor):
+    """Angles, rates and accelerations of a scaled arm are those of the arm (scale invariance)."""
+    path = write(tmp_path, _scaled_fanuc(factor))
+    scaled = run("solve", path, "--format", "json", "--intervals", 12)
+    plain = run("solve", "fanuc", "--format", "json", "--intervals", 12)
+    assert scaled.exit_code == 0, scaled.output
+    for a, b in zip(json.loads(scaled.stdout)["samples"], json.loads(plain.stdout)["samples"],
+                    strict=True):
+        for ja, jb in zip(a["joints"], b["joints"], strict=True):
+            for key in ("position", "velocity", "acceleration"):
+                assert abs(ja[key] - jb[key]) <= 1e-7 * max(1.0, abs(jb[key])), (key, ja, jb)
+
+
+PPP_GANTRY = """name: PPP gantry
+units: {length: mm, angle: deg}
+dh:
+  convention: distal
+  columns: [i, theta, d, a, alpha]
+  rows:
+    - [1, 0, d1, 0, -90]
+    - [2, -90, d2, 0, -90]
+    - [3, 0, d3, 0, 0]
+motion:
+  time: {start: 0, stop: 1, intervals: 100}
+MOTION
+"""
+
+
+@pytest.mark.parametrize("motion", [
+    "  inputs: {0-1: t*t, 1-2: t*t, 2-3: t*t}",
+    ("  end_effector:\n    position: [t*t, t*t, t*t]\n"
+     "    orientation: {matrix: [[0, 0, 1], [0, -1, 0], [1, 0, 0]]}"),
+])
+def test_a_gantry_without_offsets_is_followed(tmp_path, motion):
+    """Every offset is zero: the length scale comes from the motion. Each slide is t² (the
+    inverse: the end-effector at (t², t², t²) with this DH is d = t² for every pair)."""
+    path = write(tmp_path, PPP_GANTRY.replace("MOTION", motion))
+    done = run("solve", path, "--format", "json")
+    assert done.exit_code == 0, done.output
+    for sample in json.loads(done.stdout)["samples"]:
+        t = sample["t"]
+        for joint in sample["joints"]:
+            assert abs(joint["position"] - t * t) < 1e-9
+            assert abs(joint["velocity"] - 2 * t) < 1e-9
+            assert abs(joint["acceleration"] - 2) < 1e-9
+    assert run("check", path).exit_code == 0
+
+
+# --- 8. non-finite results ------------------------------------------------------------------
+def test_a_far_point_is_refused_and_json_stays_strict(tmp_path):
+    line = one_error_line(run("solve", "fanuc", "--points", "O6+[1.7e308,1.7e308,1.7e308]",
+                              "--at", "1", "--format", "json"), 2)
+    assert "the point is more than" in line
+    done = run("solve", "fanuc", "--points", "O6+[1e8,0,0]", "--at", "1", "--format", "json")
+    assert done.exit_code == 0
+
+    def refuse(name):
+        raise ValueError(name)
+
+    json.loads(done.stdout, parse_constant=refuse)  # no NaN, Infinity
+
+
+def test_non_finite_point_motion_is_an_analysis_error_at_its_instant(monkeypatch, tmp_path):
+    from kinacc.derive import points
+
+    real = points.point_acceleration
+
+    def overflowing(V, A_R, P):
+        a = real(V, A_R, P)
+        a[1:] = np.inf
+        return a
+
+    monkeypatch.setattr(points, "point_acceleration", overflowing)
+    expected = "kinacc: error: at t = 2 s: the acceleration of point O3 is not a finite number"
+    line = one_error_line(run("solve", "fanuc", "--points", "O3", "--at", "1", "--at", "2"), 1)
+    assert line == expected
+    # streamed JSON: to a file it is all or nothing (on stdout the lines before stay written)
+    target = tmp_path / "out.json"
+    line = one_error_line(run("solve", "fanuc", "--points", "O3", "--at", "1", "--at", "2",
+                              "--format", "json", "-o", target), 1)
+    assert line == expected and list(tmp_path.iterdir()) == []
+
+
+# --- 9. internal errors ----------------------------------------------------------------------
+@pytest.mark.parametrize("time, message", [
+    ("{start: -1e308, stop: 1e308, intervals: 10}", "start -1e+308 s is beyond the limit"),
+    ("{start: 0, stop: 1e-300, intervals: 10}", "the motion lasts 1e-300 s, less than the limit"),
+    ("{start: 1e8, stop: 100000000.01, intervals: 10}", "less than the limit of 1e-09 s"),
+])
+def test_absurd_time_ranges_are_input_errors_at_motion_time(tmp_path, time, message):
+    text = four_bar().replace("{start: 0, stop: 1, intervals: 36}", time)
+    line = one_error_line(run("solve", write(tmp_path, text)), 2)
+    assert "key 'motion.time." in line and message in line, line
+
+
+def test_an_overflowing_export_cell_is_an_input_error(tmp_path):
+    path = tmp_path / "export.csv"
+    path.write_text("t,1-2\n0,1e400\n")
+    line = one_error_line(run("reconcile", "fanuc", path), 2)
+    assert line.endswith("export.csv:2: column 2 '1-2': '1e400' is not a finite number")
+
+
+# --- 10. messages ----------------------------------------------------------------------------
+@pytest.mark.parametrize("args, message", [
+    (["solve"], "kinacc: error: Missing argument 'NAME|FILE' (see 'kinacc solve --help')"),
+    (["solve", "fanuc", "--format", "xml"], ("kinacc: error: Invalid value for '--format': "
+                                             "'xml' is not one of 'table', 'json', 'csv' (see "
+                                             "'kinacc solve --help')")),
+    (["frobnicate"], "kinacc: error: No such command 'frobnicate' (see 'kinacc --help')"),
+    (["compare", "fanuc", "--at", "x"], ("kinacc: error: Invalid value for '--at': name 'x' "
+                                         "is not allowed in a constant")),
+    (["solve", "fanuc", "--at", "1e309"], ("kinacc: error: Invalid value for '--at': number "
+                                           "'1e309' is too large")),
+])
+def test_usage_errors_are_one_line(args, message):
+    result = run(*args)
+    assert result.exit_code == 2 and result.stdout == ""
+    assert len(result.stderr.splitlines()) == 1 and result.stderr.startswith(message), result.stderr
+
+
+def test_usage_errors_are_one_line_in_a_real_process():
+    import subprocess
+    import sys
+
+    done = subprocess.run([sys.executable, "-m", "kinacc", "solve", "fanuc", "--frmat", "json"],
+                          capture_output=True, text=True, timeout=60, check=False)
+    assert done.returncode == 2 and done.stdout == ""
+    assert done.stderr.startswith("kinacc: error: No such option '--frmat'")
+    assert len(done.stderr.splitlines()) == 1
+
+
+def test_a_flat_sum_is_not_nested(tmp_path):
+    total = "+".join(["t"] * 59)
+    path = write(tmp_path, POLE_ARM.replace("INPUT", total))
+    done = run("solve", path, "--at", "1", "--format", "csv")
+    assert done.exit_code == 0, done.output
+    assert float(done.stdout.splitlines()[1].split(",")[3]) == pytest.approx(math.radians(59))
+    deep = write(tmp_path, POLE_ARM.replace("INPUT", "+".join(["t"] * 202)), "deep.yaml")
+    assert "more than 200 operations in a row" in one_error_line(run("solve", deep), 2)
+
+
+def test_a_cr_only_export_is_read(tmp_path):
+    path = tmp_path / "mac.csv"
+    path.write_bytes(b"t,1-2\r0.5,0.1\r1,0.2\r")
+    done = run("reconcile", "fanuc", path, "--format", "csv")
+    assert done.exit_code == 0, done.output
+    assert len(done.stdout.splitlines()) == 3
+
+
+# --- --at expressions (issue 18, item 6) ----------------------------------------------------
+def test_at_takes_expressions_like_the_files():
+    by_expression = run("solve", "fanuc", "--at", "2*pi", "--at", "pi/3", "--format", "csv")
+    by_number = run("solve", "fanuc", "--at", repr(2 * math.pi), "--at", repr(math.pi / 3),
+                    "--format", "csv")
+    assert by_expression.exit_code == 0, by_expression.output
+    assert by_expression.stdout == by_number.stdout
+    listing = run("branches", "fanuc", "--at", "pi/3", "--format", "json")
+    assert json.loads(listing.stdout)["t"] == pytest.approx(math.pi / 3, rel=1e-15)
+
+
+@pytest.mark.parametrize("typed, edge", [("1.0000000001", 1.0), ("-1e-10", 0.0),
+                                         ("1 + 5e-10", 1.0)])
+def test_instants_just_beyond_an_end_are_that_end(typed, edge):
+    done = run("solve", "four-bar", "--at", typed, "--format", "csv")
+    assert done.exit_code == 0, done.output
+    assert float(done.stdout.splitlines()[1].split(",")[0]) == edge
+
+
+@pytest.mark.parametrize("typed", ["1.000000002", "1 + 1e-6", "-0.5"])
+def test_an_instant_outside_is_named_as_typed(typed):
+    line = one_error_line(run("solve", "four-bar", "--at", typed), 2)
+    assert f"--at {typed} is outside the motion's time range [0, 1] s" in line
+    line = one_error_line(run("branches", "four-bar", "--at", typed), 2)
+    assert f"--at {typed} is outside the motion's time range [0, 1] s" in line
