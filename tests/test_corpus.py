@@ -243,6 +243,51 @@ CASES = [
          'stop (1) must be after start (1)'),
     Case('no-such-file', 2, 'no-such-file.yaml',
          'no such file'),
+    # --- issue 19: hostile input, round two -------------------------------------------------
+    Case('motion-pole-between-samples', 1, 'at t = 1 s',
+         "motion expression '300 + 1/(t-1)' is undefined (division by zero) between the grid "
+         "instants 0.666667 and 1.33333 s"),
+    Case('motion-tan-pole', 1, 'at t = 1.5708 s',
+         "motion expression 'tan(t)' is undefined (tan has a pole at odd multiples of π/2) "
+         "between the grid instants 1.33333 and 2 s"),
+    Case('motion-kink-between-samples', 1, 'at t = 0.5 s',
+         "motion expression '20*abs(t - 0.5)' is not twice differentiable (abs of a quantity "
+         "that reaches zero: a kink) between the grid instants 0 and 0.666667 s"),
+    Case('name-markup', 2, "name-markup.yaml:6: key 'pairs[0].name'",
+         "pair name '[/bold]': the character '[' is not allowed in a name " + "(letters, digits and _ - . ' / : (not first: -), at most 64 characters)"),
+    Case('name-link-markup', 2, "name-link-markup.yaml:4: key 'fixed'",
+         "link name '[link=https://example.org]x[/link]': the character '[' is not allowed"),
+    Case('name-bidi', 2, "name-bidi.yaml:6: key 'pairs[0].name'",
+         "pair name 'O\\u202e2': the name holds the invisible or control character U+202E"),
+    Case('name-formula', 2, "name-formula.yaml:6: key 'pairs[0].name'",
+         "pair name '=HYPERLINK(1)': the character '=' is not allowed in a name"),
+    Case('name-trailing-space', 2, "name-trailing-space.yaml:6: key 'pairs[0].name'",
+         "pair name 'O2 ': the name ends with a space"),
+    Case('name-zero-width', 2, "name-zero-width.yaml:6: key 'pairs[0].name'",
+         "the name holds the invisible or control character U+200B; retype it"),
+    Case('name-empty', 2, "name-empty.yaml:6: key 'pairs[0].name'",
+         "pair name '': the name is empty"),
+    Case('name-nfd', 2, "name-nfd.yaml:6: key 'pairs[0].name'",
+         "the name is not in Unicode NFC form (a decomposed accent?); retype it"),
+    Case('name-look-alike', 2, "name-look-alike.yaml:6: key 'pairs'",
+         "pair name 'O4' looks like pair name 'o4' (they differ only by case or by Unicode form)"),
+    Case('name-tex', 2, "name-tex.yaml:6: key 'pairs[0].name'",
+         "pair name '$\\frac{a$': the character '$' is not allowed in a name"),
+    Case('title-bidi', 2, "title-bidi.yaml:2: key 'name'",
+         'the name holds the invisible or control character U+202E; retype it'),
+    Case('time-range-overflow', 2, "time-range-overflow.yaml:12: key 'motion.time.start'",
+         'start -1e+308 s is beyond the limit of ±1e+09 s'),
+    Case('time-span-tiny', 2, "time-span-tiny.yaml:12: key 'motion.time.stop'",
+         'the motion lasts 1e-300 s, less than the limit of 1e-09 s'),
+    Case('expr-long-chain', 2, "expr-long-chain.yaml:12: key 'motion.inputs.0-1'",
+         'expression has more than 200 operations in a row (a sum or product of that many '
+         'terms); split it'),
+    Case('at-expression-outside', 2, "at-expression-outside.yaml: key 'motion.time'",
+         "--at 2*pi is outside the motion's time range [0, 1] s", args=('--at', '2*pi')),
+    Case('at-overflow', 2, '',
+         "Invalid value for '--at': number '1e309' is too large", args=('--at', '1e309')),
+    Case('too-many-pairs', 2, "too-many-pairs.yaml:8: key 'dh.rows'",
+         'the table has 251 rows; the limit is 200 pairs'),
 ]
 
 MISSING = {"no-such-file"}  # a case whose point is that the file does not exist
@@ -311,7 +356,8 @@ def _check_subprocess(case: Case):
 
 
 SAMPLE = ["yaml-syntax-error", "binary", "yaml-alias-bomb", "expr-import", "motion-division-by-zero",
-          "newline-in-key", "at-outside-range"]
+          "newline-in-key", "at-outside-range", "motion-pole-between-samples", "name-bidi",
+          "at-overflow"]
 
 
 @pytest.mark.parametrize("case", [c for c in CASES if c.name in SAMPLE], ids=SAMPLE)

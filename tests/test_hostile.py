@@ -156,8 +156,9 @@ motion:
                               "between the grid instants 1.33333 and 2 s")),
     ("10*sqrt((t - 0.5)**2)", "0.5", ("is not twice differentiable (derivative of sqrt "
                                       "undefined at 0) between the grid instants 0 and 0.666667")),
-    ("abs(sin(3*t))", "1.0472", ("is not twice differentiable (abs of a quantity that changes "
-                                 "sign: a kink)")),
+    ("abs(sin(3*t))", "0", ("is not twice differentiable (abs of a quantity that reaches "
+                            "zero: a kink)")),
+    ("20*abs(t - 0.5)", "0.5", "(abs of a quantity that reaches zero: a kink) between the grid"),
     ("log(1.4 - t)", "1.4", ("(log of a non-positive number) between the grid instants 1.33333 "
                              "and 2 s")),
     ("asin(t - 0.3)", "1.3", "(asin outside [-1, 1]) between the grid instants 0.666667"),
@@ -175,7 +176,7 @@ def test_a_singularity_between_samples_is_found(tmp_path, expression, at, messag
 
 @pytest.mark.parametrize("expression", [
     "30*t", "1/(2 + sin(t)*cos(t))", "sqrt(t*t + 1)", "100*(t - t + 1)/(t*t - 2*t + 1.5)",
-    "atan2(t + 1, 2 - t)", "tan(t/2)", "exp(-t)*cos(5*t)", "(t + 1)**1.5", "abs(t + 1)",
+    "atan2(t + 1, 2 - t)", "tan(t/2)", "exp(-t)*cos(5*t)", "(t + 1)**1.5", "abs(t + 1e-9)",
     "log10(t + 0.001)", "hypot(t, 1)",
 ])
 def test_smooth_expressions_are_proved_smooth(tmp_path, expression):
@@ -289,7 +290,7 @@ motion:
     read = []
     monkeypatch.setattr(loader, "_dh_row", lambda *a: read.append(a))
     line = one_error_line(run("solve", path), 2)
-    assert f"key 'dh.rows': the linkage has {MAX_PAIRS + 98} pairs; the limit is {MAX_PAIRS}" in line
+    assert f"key 'dh.rows': the table has {MAX_PAIRS + 99} rows; the limit is {MAX_PAIRS} pairs" in line
     assert read == []
 
 

@@ -40,7 +40,7 @@ from ..model.motion import (
     PoseMotion,
     TimeGrid,
 )
-from .limits import MAX_INTERVALS, MAX_TIME, MIN_SPAN, check_pairs  # noqa: E402
+from .limits import MAX_INTERVALS, MAX_PAIRS, MAX_TIME, MIN_SPAN, check_pairs  # noqa: E402
 from .names import first_look_alike, look_alike_message, title_problem
 from .source import Located, clip, read_document, suggest
 from .units import ANGLE, LENGTH, Units, split_unit
@@ -159,8 +159,10 @@ def _dh_linkage(node: Located, units: Units, base_node):
         loop = entries["loop"].scalar()
         if not isinstance(loop, bool):
             raise entries["loop"].error("expected true or false")
-    if entries["rows"].is_sequence:  # before any row is read (a proximal row 0 has no pair)
-        check_pairs(len(entries["rows"].node.value) - 1, entries["rows"])
+    rows_given = len(entries["rows"].node.value) if entries["rows"].is_sequence else 0
+    if rows_given > MAX_PAIRS + 1:  # before any row is read (a proximal row 0 has no pair)
+        raise entries["rows"].error(f"the table has {rows_given} rows; the limit is "
+                                    f"{MAX_PAIRS} pairs")
     rows = _dh_rows(entries, convention)
     cells = [_dh_row(r, cols, units) for r, cols in rows]
     has_prev = any("a_prev" in c or "alpha_prev" in c for c in cells)

@@ -11,7 +11,7 @@ point where it, or its first two derivatives, is undefined:
 * a divisor (``/``, a negative power) whose interval excludes 0;
 * ``log``, ``log10``, ``sqrt`` and a non-integer power of an argument whose interval is > 0;
 * ``asin``/``acos`` of an argument inside (−1, 1); ``tan`` of one containing no odd multiple of
-  π/2; ``abs`` of one that does not change sign; ``atan2``/``hypot`` away from (0, 0); a power
+  π/2; ``abs`` of one that does not reach 0; ``atan2``/``hypot`` away from (0, 0); a power
   with a non-constant exponent of a positive base.
 
 A piece that is not proved is bisected, down to :data:`RESOLUTION` of the time span: the
@@ -29,8 +29,10 @@ import numpy as np
 
 from . import expression as ex
 
-#: Pieces of the time range proved first (then bisected where the proof fails).
-PIECES = 1024
+#: Pieces of the time range proved first (then bisected where the proof fails). A prime, so
+#: that no piece ends on a round instant: a kink (``abs(t - 0.5)``) exactly at a piece's end
+#: would have each side proved smooth on its own.
+PIECES = 1021
 #: Width, relative to the time span, below which an unproved piece is a singularity.
 RESOLUTION = 1e-12
 #: Largest number of unproved pieces bisected at once (the earliest are kept).
@@ -135,7 +137,9 @@ def _cosh(lo, hi, problems):
 
 
 def _abs(lo, hi, problems):
-    problems.flag((lo < 0.0) & (hi > 0.0), "abs of a quantity that changes sign: a kink")
+    # where the argument reaches 0 (even at a piece's end, or the range's: the jet's sign(0)
+    # is 0 there, neither one-sided derivative)
+    problems.flag((lo <= 0.0) & (hi >= 0.0), "abs of a quantity that reaches zero: a kink")
     a, b = np.abs(lo), np.abs(hi)
     spans = (lo < 0.0) & (hi > 0.0)
     return np.where(spans, 0.0, np.minimum(a, b)), np.maximum(a, b)
