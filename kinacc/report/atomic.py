@@ -20,7 +20,6 @@ replaced by renaming and are written directly.
 from __future__ import annotations
 
 import os
-import secrets
 import stat
 
 from ..core.errors import InputError, OutputError, describe_os_error
@@ -178,6 +177,8 @@ def atomic_write(path, writer, *, binary: bool = False, encoding: str = "utf-8")
         except OSError as error:
             raise OutputError(f"cannot write: {describe_os_error(error)}", file=shown) from None
         return
+    import secrets  # here: it loads hashlib and OpenSSL (~3 MB), needed only to write a file
+
     folder = os.path.dirname(target) or "."
     permissions = stat.S_IMODE(os.stat(target).st_mode) if os.path.exists(target) else 0o666
     temporary = os.path.join(folder, f".{os.path.basename(target)}.{secrets.token_hex(4)}.tmp")
