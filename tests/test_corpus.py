@@ -288,6 +288,9 @@ CASES = [
          "Invalid value for '--at': number '1e309' is too large", args=('--at', '1e309')),
     Case('too-many-pairs', 2, "too-many-pairs.yaml:8: key 'dh.rows'",
          'the table has 251 rows; the limit is 200 pairs'),
+    Case('wrist-singular-start', 1, 'at t = 0 s',
+         "(limit 1e+08); the branch cannot be followed from here (more --intervals cannot help: "
+         "start the motion elsewhere, or choose another branch with --branch"),
 ]
 
 MISSING = {"no-such-file"}  # a case whose point is that the file does not exist

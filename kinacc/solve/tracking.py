@@ -246,6 +246,13 @@ def follow(arm, motion, t, pose, q0, tol: Tolerances = DEFAULT, allow_switch: bo
         if kind == "jump":
             slot = _refine(arm, motion, t, cand, slots, k, tol)
             if slot is None:
+                condition = _condition(arm, cand[k - 1, slots[k - 1]])
+                if not condition <= tol.condition:   # no grid can help: say what it is
+                    raise AnalysisError(
+                        f"singular configuration: cond(J) = {condition:.3g} (limit "
+                        f"{tol.condition:g}); the branch cannot be followed from here (more "
+                        "--intervals cannot help: start the motion elsewhere, or choose another "
+                        "branch with --branch, see 'kinacc branches')", t=float(t[k - 1]))
                 raise AnalysisError(
                     f"the branch ceases to exist between t = {t[k - 1]:.6g} and {t[k]:.6g} s: "
                     f"the followed solution meets another and vanishes (workspace boundary), "
@@ -501,6 +508,14 @@ def _refine(arm, motion, t, cand, slots, k, tol):
         if np.all(jump <= tol.max_step) and first <= tol.max_step:
             return int(s[-1])
     return None
+
+
+def _condition(arm, q) -> float:
+    """cond(J) of the weighted rate equations at configuration ``q`` (shape (6,))."""
+    from .kinematics import pair_axes, pair_screws
+
+    linkage = arm.problem.linkage
+    return float(arm.problem.conditions(pair_screws(linkage, pair_axes(linkage, q[None])))[0])
 
 
 def _verify(arm, t, Q, pose, chain=None):
