@@ -73,9 +73,10 @@ def analysis_options(command):
                                 "(the branch is followed along it).")(command)
     command = click.option("--format", "fmt", type=click.Choice(FORMATS), default="table",
                            show_default=True, help="table for people; json or csv for programs.")(command)
-    command = click.option("--at", "at", type=float, multiple=True, metavar="T",
-                           help="Report this instant (s); repeatable. Default: every grid instant. "
-                                "Instants off the grid are computed exactly.")(command)
+    command = click.option("--at", "at", type=InstantType(), multiple=True, metavar="T",
+                           help="Report this instant (s; a number or an expression such as "
+                                "2*pi); repeatable. Default: every grid instant. Instants off "
+                                "the grid are computed exactly.")(command)
     command = click.option("--allow-branch-switch", "allow_switch", is_flag=True,
                            help="Where the motion passes through a singular configuration "
                                 "from the branch to another, continue on the other and say so "
@@ -109,6 +110,24 @@ def parse_branch(text):
             raise click.BadParameter("a branch index is 0 or more", param_hint="--branch")
         return Branch(index=index)
     return Branch(name=text)
+
+
+class InstantType(click.ParamType):
+    """``--at``: a number or a constant expression (``2*pi``), parsed as the files are
+    (:func:`kinacc.input.values.parse_instant`); the value keeps the text as typed."""
+
+    name = "T"
+
+    def convert(self, value, param, ctx):
+        from .core.errors import InputError
+        from .input.values import parse_instant
+
+        if isinstance(value, float):
+            return value
+        try:
+            return parse_instant(str(value))
+        except InputError as error:
+            self.fail(error.args[0].removeprefix(f"--at {str(value).strip()}: "), param, ctx)
 
 
 class ScaleType(click.ParamType):
@@ -173,7 +192,77 @@ class _Kinacc(click.Group):
             import gc
 
             gc.set_threshold(GC_YOUNG_THRESHOLD, *gc.get_threshold()[1:])
-        return super().main(args, *more, **options)
+            _catch_signals()
+        if options.get("standalone_mode") is False:  # a program handles click's exceptions
+            return super().main(args, *more, **options)
+        options.pop("standalone_mode", None)
+        try:
+            status = super().main(args, *more, standalone_mode=False, **options)
+        except click.ClickException as error:
+            _usage_error(error)
+        except click.exceptions.Abort:  # click's name for Ctrl-C while it parses
+            _interrupted(KeyboardInterrupt())
+        except (Interrupted, KeyboardInterrupt) as stop:
+            _interrupted(stop)
+        raise SystemExit(status if isinstance(status, int) else 0)
+
+
+def _usage_error(error) -> None:
+    """A usage error on one line, like every other error (click prints four: Usage, Try,
+    a blank line, Error): the problem and where the help is."""
+    path = (getattr(getattr(error, "ctx", None), "command_path", None) or "kinacc").split(" ", 1)
+    command = " ".join(["kinacc", *path[1:]])  # as typed, also under python -m kinacc
+    message = printable(error.format_message()).rstrip(".")
+    hint = f" (see '{command} --help')" if isinstance(error, click.UsageError) else ""
+    try:
+        click.echo(f"kinacc: error: {message}{hint}", err=True)
+    except OSError:
+        pass
+    raise SystemExit(error.exit_code)
+
+
+class Interrupted(BaseException):
+    """A signal that ends the run (SIGTERM, SIGHUP; SIGINT in a ``kinacc`` process), raised in
+    the main thread so that every ``finally`` runs: a half-written ``--output`` temporary file is
+    removed (:func:`kinacc.report.atomic.atomic_write`) before the process exits with status
+    128 + the signal's number (130 for Ctrl-C, 143 for SIGTERM)."""
+
+    def __init__(self, signum: int):
+        super().__init__(signum)
+        self.signum = signum
+
+
+def _raise_interrupted(signum, frame):
+    import signal
+
+    signal.signal(signum, signal.SIG_DFL)  # a second signal ends the process at once
+    raise Interrupted(signum)
+
+
+def _catch_signals() -> None:
+    import signal
+
+    for name in ("SIGINT", "SIGTERM", "SIGHUP"):
+        number = getattr(signal, name, None)
+        if number is not None and signal.getsignal(number) is not signal.SIG_IGN:
+            signal.signal(number, _raise_interrupted)
+
+
+def _interrupted(stop) -> None:
+    """One short line and the conventional status: 128 + the signal (130 for Ctrl-C)."""
+    import signal
+
+    number = stop.signum if isinstance(stop, Interrupted) else signal.SIGINT
+    try:
+        click.echo("kinacc: interrupted", err=True)
+    except (OSError, ValueError):
+        pass
+    raise SystemExit(128 + int(number))
+
+
+#: errno values of a write that failed for lack of room or of a device: the output is lost, the
+#: run failed (exit 1), the usage was right.
+_OUTPUT_ERRNOS = ("ENOSPC", "EDQUOT", "EFBIG", "EIO")
 
 
 @click.group(cls=_Kinacc, context_settings={"help_option_names": ["-h", "--help"]})
@@ -391,8 +480,9 @@ Examples:
 
 @main.command(epilog=EPILOG_DRAW)
 @click.argument("linkage", metavar="NAME|FILE")
-@click.option("--at", "at", type=float, default=None, metavar="T",
-              help="The instant drawn (s); default: the start of the motion.")
+@click.option("--at", "at", type=InstantType(), default=None, metavar="T",
+              help="The instant drawn (s; a number or an expression such as pi/3); default: "
+                   "the start of the motion.")
 @click.option("--output", "-o", "output", metavar="PATH", default=None,
               help="Write the drawing at --at to PATH (.png, .svg or .pdf).")
 @click.option("--animate", metavar="PATH.gif", default=None,
@@ -408,9 +498,16 @@ def draw(linkage, motion, at, output, animate, steps, frames, branch):
     point shows at once). With --animate, a GIF over the motion."""
     with errors_to_status():
         from .analysis import load
+        from .input.catalog import resolve
+        from .input.values import within_range
+        from .report.atomic import check_distinct
         from .report.drawing import draw as draw_linkage
 
+        check_distinct({"--output": output, "--animate": animate},
+                       {"the linkage file": resolve(linkage), "the motion file": motion})
         model, motion = load(linkage, motion)
+        if at is not None:
+            at = _in_file(lambda: within_range(at, motion.grid), model.source)
         draw_linkage(model, motion, at=at, output=output, animate=animate, steps=steps,
                      frames=frames, branch=parse_branch(branch))
 
@@ -428,8 +525,9 @@ Examples:
 @main.command(epilog=EPILOG_BRANCHES)
 @click.argument("linkage", metavar="NAME|FILE")
 @motion_option
-@click.option("--at", "at", type=float, default=None, metavar="T",
-              help="The instant (s); default: the start of the motion.")
+@click.option("--at", "at", type=InstantType(), default=None, metavar="T",
+              help="The instant (s; a number or an expression such as pi/3); default: the "
+                   "start of the motion.")
 @output_options()
 def branches(linkage, motion, at, fmt, output, quiet):
     """Every solution of the position equations at an instant; the followed one is marked."""
@@ -437,8 +535,12 @@ def branches(linkage, motion, at, fmt, output, quiet):
         _check_output(output)
         from .analysis import branches as branch_listing
         from .analysis import load
+        from .input.values import within_range
 
-        listing = branch_listing(*load(linkage, motion), at=at)
+        model, motion = load(linkage, motion)
+        if at is not None:
+            at = _in_file(lambda: within_range(at, motion.grid), model.source)
+        listing = branch_listing(model, motion, at=at)
         if fmt == "json":
             import json
 
@@ -517,6 +619,18 @@ def examples(name, show):
         click.echo(f"start from a copy: kinacc examples {name} --show > my-linkage.yaml")
 
 
+def _in_file(function, path):
+    """``function()``; an input error without a file (``--at`` outside ``motion.time``)
+    names the linkage file."""
+    from .core.errors import InputError
+
+    try:
+        return function()
+    except InputError as error:
+        error.file = error.file or path
+        raise
+
+
 class errors_to_status:
     """Context manager: a kinacc error becomes ``kinacc: error: …`` on stderr and its status.
 
@@ -536,16 +650,32 @@ class errors_to_status:
 
     def __exit__(self, kind, error, traceback):
         self._warnings.__exit__(None, None, None)
-        from .core.errors import KinaccError
+        from .core.errors import KinaccError, describe_os_error
 
+        if error is None:
+            try:  # a full stdout (> /dev/full) fails here, not at the interpreter's exit
+                sys.stdout.flush()
+            except OSError as failed:
+                error = failed
         if error is None or isinstance(error, (click.exceptions.Exit, click.ClickException,
-                                               click.exceptions.Abort, SystemExit)):
+                                               click.exceptions.Abort, SystemExit, Interrupted)):
             return False
+        if isinstance(error, KeyboardInterrupt):
+            _interrupted(error)
         if isinstance(error, KinaccError):
             click.echo(f"kinacc: error: {printable(error.message)}", err=True)
             raise SystemExit(error.exit_status)
         if isinstance(error, BrokenPipeError):
+            _discard_stdout()
             raise SystemExit(0)
+        import errno
+
+        if isinstance(error, OSError) and error.errno in {getattr(errno, name, None)
+                                                          for name in _OUTPUT_ERRNOS}:
+            _discard_stdout()
+            click.echo(f"kinacc: error: cannot write the output: {describe_os_error(error)}",
+                       err=True)
+            raise SystemExit(1)
         if type(error).__name__ == "LinAlgError":  # numpy's, on non-finite numbers
             click.echo(f"kinacc: error: numerical failure ({error}): non-finite numbers in the "
                        "equations — are the linkage's dimensions and the motion sensible?",
@@ -558,13 +688,28 @@ class errors_to_status:
         raise SystemExit(1)
 
 
+def _discard_stdout() -> None:
+    """Point stdout at /dev/null, so that the interpreter's final flush of what could not be
+    written does not fail a second time (Python's documented recipe for SIGPIPE)."""
+    try:
+        descriptor = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(descriptor, sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError):  # CliRunner's stdout has no descriptor
+        pass
+
+
 def printable(message: str) -> str:
-    """``message`` on one line: control characters (a newline in a key read from a file, an
-    escape sequence) and lone surrogates are shown as escapes, not sent to the terminal."""
+    """``message`` on one line, at most :data:`~kinacc.core.errors.MAX_MESSAGE` characters:
+    control and format characters (a newline in a key read from a file, an escape sequence, a
+    bidirectional override) and lone surrogates are shown as escapes, not sent to the
+    terminal."""
     import unicodedata
 
-    return "".join(ch.encode("unicode_escape").decode("ascii")
-                   if unicodedata.category(ch) in ("Cc", "Cs") else ch for ch in message)
+    from .core.errors import bounded
+
+    return bounded("".join(ch.encode("unicode_escape").decode("ascii")
+                           if unicodedata.category(ch) in ("Cc", "Cs", "Cf") else ch
+                           for ch in message))
 
 
 if __name__ == "__main__":  # pragma: no cover

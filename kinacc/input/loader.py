@@ -14,9 +14,11 @@ Every error names the file, line and key (:mod:`kinacc.input.source`).
 
 from __future__ import annotations
 
+from dataclasses import replace
 
 import numpy as np
 
+from ..core.errors import AnalysisError
 from ..geometry.transform import (
     from_rotation_translation,
     orthonormality_error,
@@ -30,6 +32,7 @@ from ..geometry.transform import (
 from ..model.expression import ExpressionError, free_names
 from ..model.linkage import Linkage, Pair
 from ..model.motion import (
+    AxisAngleOrientation,
     Branch,
     ConstantOrientation,
     EulerOrientation,
@@ -37,7 +40,8 @@ from ..model.motion import (
     PoseMotion,
     TimeGrid,
 )
-from .limits import MAX_INTERVALS  # noqa: E402  (re-exported: kinacc.input.loader.MAX_INTERVALS)
+from .limits import MAX_INTERVALS, MAX_PAIRS, MAX_TIME, MIN_SPAN, check_pairs  # noqa: E402
+from .names import first_look_alike, look_alike_message, title_problem
 from .source import Located, clip, read_document, suggest
 from .units import ANGLE, LENGTH, Units, split_unit
 from .values import PAIR_TYPES, expression, quantity, why_refused
@@ -79,6 +83,10 @@ def build(root: Located, urdf: str | None = None):
         raise root.error("missing key 'units' (e.g. units: {length: mm, angle: deg})")
     units = _units(top["units"]) if "units" in top else Units(length="m", angle="rad")
     name = top["name"].text() if "name" in top else None
+    if name is not None:
+        problem = title_problem(name)
+        if problem is not None:
+            raise top["name"].error(problem)
     for free_text in ("description", "source"):
         if free_text in top:
             top[free_text].scalar()  # one value (text), not a list or mapping
@@ -111,6 +119,7 @@ def build(root: Located, urdf: str | None = None):
         pairs, links, fixed, reference = pairs_linkage(top["pairs"], top.get("links"),
                                                        top.get("fixed"), units, root)
         end_link = None
+    check_pairs(len(pairs), next((top[key] for key in ("dh", "pairs", "model") if key in top), root))
     tool = _transform(top["tool"], units) if "tool" in top else np.eye(4)
     if chain is not None:   # the URDF tip frame, then the file's tool on it
         tool = chain.tool @ tool
@@ -121,7 +130,28 @@ def build(root: Located, urdf: str | None = None):
     if "tool" in top and linkage.is_closed:
         raise top["tool"].error("a closed linkage has no end-effector tool; remove 'tool'")
     motion = _motion(top["motion"], linkage, units, reference)
+    length = _motion_length(linkage, motion)
+    if length > 0.0:
+        linkage = replace(linkage, motion_length=length)
     return linkage, motion
+
+
+def _motion_length(linkage: Linkage, motion: Motion) -> float:
+    """The largest prescribed length at the motion's start, middle and end (0 if none can be
+    evaluated there: the analysis reports an undefined expression itself)."""
+    t = np.array([motion.grid.start, 0.5 * (motion.grid.start + motion.grid.stop),
+                  motion.grid.stop])
+    scaled = [s for i, s in motion.inputs.items() if linkage.pairs[i].kind == "P"]
+    if motion.pose is not None:
+        scaled += list(motion.pose.position)
+    largest = 0.0
+    for s in scaled:
+        try:
+            values = s.jet(t)[0]
+        except AnalysisError:
+            continue
+        largest = max(largest, float(np.max(np.abs(values))))
+    return largest if np.isfinite(largest) else 0.0
 
 
 # --- units and quantities ----------------------------------------------------------------
@@ -147,6 +177,10 @@ def _dh_linkage(node: Located, units: Units, base_node):
         loop = entries["loop"].scalar()
         if not isinstance(loop, bool):
             raise entries["loop"].error("expected true or false")
+    rows_given = len(entries["rows"].node.value) if entries["rows"].is_sequence else 0
+    if rows_given > MAX_PAIRS + 1:  # before any row is read (a proximal row 0 has no pair)
+        raise entries["rows"].error(f"the table has {rows_given} rows; the limit is "
+                                    f"{MAX_PAIRS} pairs")
     rows = _dh_rows(entries, convention)
     cells = [_dh_row(r, cols, units) for r, cols in rows]
     has_prev = any("a_prev" in c or "alpha_prev" in c for c in cells)
@@ -257,7 +291,8 @@ def _dh_row(row: Located, cells: dict, units: Units) -> dict:
     out = {"row": row, "variable": None, "theta_offset": 0.0, "d_offset": 0.0, "pitch": 0.0}
     for key in ("i", "name"):
         if key in cells:
-            out[key] = (cells[key].integer(minimum=0) if key == "i" else cells[key].text(), cells[key])
+            out[key] = (cells[key].integer(minimum=0) if key == "i"
+                        else cells[key].name("pair name"), cells[key])
     variables = {}
     for key, kind in (("theta", "angle"), ("d", "length")):
         cell = cells[key]
@@ -332,7 +367,7 @@ def _check_numbering(rows, cells, zero_row):
 
 def _pair_names(node, cells, n, loop):
     if node is not None:
-        names = [c.text() for c in node.sequence(length=n)]
+        names = [c.name("pair name") for c in node.sequence(length=n)]
     else:
         names = []
         for j, row in enumerate(cells):
@@ -346,6 +381,11 @@ def _pair_names(node, cells, n, loop):
             where = node.sequence()[j] if node is not None else cells[j]["row"]
             raise where.error(f"pair name '{clip(name)}' is used twice")
         seen[name] = j
+    alike = first_look_alike(names)
+    if alike is not None:
+        i, j = alike
+        where = node.sequence()[j] if node is not None else cells[j]["row"]
+        raise where.error(look_alike_message("pair name", names[i], names[j]))
     for j, row in enumerate(cells):
         if row["variable"] is None:
             raise row["row"].error("this row has no joint variable: put a name such as "
@@ -437,8 +477,14 @@ def _grid(node: Located, units: Units) -> TimeGrid:
     start = quantity(entries["start"], "number", units)
     stop = quantity(entries["stop"], "number", units)
     intervals = entries["intervals"].integer(minimum=1, maximum=MAX_INTERVALS)
+    for key, value in (("start", start), ("stop", stop)):
+        if abs(value) > MAX_TIME:
+            raise entries[key].error(f"{key} {value:g} s is beyond the limit of ±{MAX_TIME:g} s")
     if not stop > start:
         raise entries["stop"].error(f"stop ({stop:g}) must be after start ({start:g})")
+    if stop - start < MIN_SPAN * max(1.0, abs(start), abs(stop)):
+        raise entries["stop"].error(f"the motion lasts {stop - start:g} s, less than the "
+                                    f"limit of {MIN_SPAN:g} s (relative to the instants' size)")
     return TimeGrid(start, stop, intervals)
 
 
@@ -464,6 +510,14 @@ def _pose(node: Located, units: Units) -> PoseMotion:
             R = EulerOrientation(axes, angles).evaluate(np.zeros(1))[0][0]
             return PoseMotion(position, ConstantOrientation(np.array(R)))
         return PoseMotion(position, EulerOrientation(axes, angles))
+    if "axis" in fields and "angle" in fields and "matrix" not in fields:
+        angle = expression(fields["angle"], "angle", units)
+        if not angle.expression.is_constant:
+            axis = np.array([quantity(c, "number", units) for c in fields["axis"].sequence(3)])
+            norm = np.linalg.norm(axis)
+            if norm < 1e-12:
+                raise fields["axis"].error("the axis has zero length")
+            return PoseMotion(position, AxisAngleOrientation(axis / norm, angle))
     return PoseMotion(position, ConstantOrientation(_rotation(orient, units)))
 
 

@@ -85,21 +85,7 @@ def read_document(path: str) -> "Located":
         column), or an empty document.
     """
     shown = str(path)
-    if not os.path.exists(path):
-        raise InputError("no such file", file=shown)
-    if os.path.isdir(path):
-        raise InputError("is a directory, not a linkage file", file=shown)
-    size = os.path.getsize(path)
-    if size > MAX_FILE_BYTES:
-        raise InputError(f"file is too large ({size} bytes; the limit is {MAX_FILE_BYTES})", file=shown)
-    try:
-        with open(path, "rb") as handle:
-            # bounded even where the size is unknown (a pipe, /dev/zero)
-            raw = handle.read(MAX_FILE_BYTES + 1)
-    except OSError as error:
-        raise InputError(f"cannot read: {error.strerror}", file=shown) from None
-    if len(raw) > MAX_FILE_BYTES:
-        raise InputError(f"file is too large (more than {MAX_FILE_BYTES} bytes)", file=shown)
+    raw = read_bounded(path, MAX_FILE_BYTES, "a linkage file")
     if raw.startswith((b"\xff\xfe", b"\xfe\xff")):
         raise InputError("is UTF-16 text; save it as UTF-8", file=shown)
     if b"\0" in raw:
@@ -112,6 +98,68 @@ def read_document(path: str) -> "Located":
         raise InputError(f"is not UTF-8 text (byte 0x{raw[error.start]:02x} at column {column}); "
                          "save it as UTF-8", file=shown, line=line) from None
     return parse_document(text, shown)
+
+
+def open_bounded(path, limit: int, what: str):
+    """The file at ``path`` opened for reading bytes, without ever blocking in ``open``.
+
+    A regular file larger than ``limit`` is refused before it is opened. A named pipe (or
+    process substitution, ``<(…)``) is opened with ``O_NONBLOCK`` — so that a pipe nobody
+    writes to reads as empty instead of blocking forever — then set blocking again; devices
+    (``/dev/zero``, a terminal) and sockets are refused by their type before anything is read.
+    ``what`` names the expected content in messages ("a CSV file"). The caller bounds what it
+    reads (:func:`read_bounded`).
+
+    Raises
+    ------
+    InputError
+        No such file, a directory, a device or socket, too large, or unreadable.
+    """
+    import stat
+
+    shown = str(path)
+    try:
+        info = os.stat(path)
+    except FileNotFoundError:
+        raise InputError("no such file", file=shown) from None
+    except OSError as error:
+        raise InputError(f"cannot read: {error.strerror or error}", file=shown) from None
+    mode = info.st_mode
+    if stat.S_ISDIR(mode):
+        raise InputError(f"is a directory, not {what}", file=shown)
+    if not (stat.S_ISREG(mode) or stat.S_ISFIFO(mode)):
+        kind = "a device" if stat.S_ISCHR(mode) or stat.S_ISBLK(mode) else "not a regular file"
+        raise InputError(f"is {kind}, not {what}; give a file", file=shown)
+    if stat.S_ISREG(mode) and info.st_size > limit:
+        raise InputError(f"file is too large ({info.st_size} bytes; the limit is {limit})",
+                         file=shown)
+    try:
+        descriptor = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+    except OSError as error:
+        raise InputError(f"cannot read: {error.strerror or error}", file=shown) from None
+    if hasattr(os, "set_blocking"):
+        os.set_blocking(descriptor, True)   # a writer exists or the read sees end-of-file
+    return os.fdopen(descriptor, "rb")
+
+
+def read_bounded(path, limit: int, what: str) -> bytes:
+    """The bytes of the file at ``path``, at most ``limit`` of them, opened by
+    :func:`open_bounded` (never blocking in ``open``; devices refused).
+
+    Raises
+    ------
+    InputError
+        As :func:`open_bounded`, or more than ``limit`` bytes.
+    """
+    shown = str(path)
+    with open_bounded(path, limit, what) as handle:
+        try:
+            raw = handle.read(limit + 1)
+        except OSError as error:
+            raise InputError(f"cannot read: {error.strerror or error}", file=shown) from None
+    if len(raw) > limit:
+        raise InputError(f"file is too large (more than {limit} bytes)", file=shown)
+    return raw
 
 
 def parse_document(text: str, file: str = "<string>") -> "Located":
@@ -327,6 +375,22 @@ class Located:
                              f"{suggest(value, choices, listing=False)}")
         return value
 
+    def name(self, what: str = "name") -> str:
+        """A pair or link name: the scalar's text as written (``010`` is ``'010'``, not 8),
+        checked against the character set of :mod:`kinacc.input.names`."""
+        from .names import name_problem
+
+        if not isinstance(self.node, yaml.ScalarNode):
+            raise self.error(f"expected a {what}; got {self._describe()}")
+        value = self.scalar()  # tags, control characters
+        if value is None:
+            raise self.error(f"expected a {what}; got nothing (null)")
+        text = self.node.value
+        problem = name_problem(text)
+        if problem is not None:
+            raise self.error(f"{what} '{clip(text)}': {problem}")
+        return text
+
     def integer(self, minimum: int | None = None, maximum: int | None = None) -> int:
         """A whole number. A quoted one (``"12"``) is text, not a number, and is refused."""
         value = self.scalar()
@@ -368,9 +432,9 @@ class Located:
             raise where.error("a key must be a name; got a list or mapping (a stray '?' or "
                               "'[' before a key?)")
         key = where.scalar()
-        if not isinstance(key, (str, int)) or isinstance(key, bool):
+        if key is None or not isinstance(key, (str, int, float, bool)):
             raise where.error(f"a key must be a name; got {_type_name(key, key_node.value)}")
-        return key
+        return key_node.value  # as written: the key 010 names the pair '010', not 8
 
 
 def finite(value: float, where: Located) -> float:
@@ -385,6 +449,14 @@ def clip(text: str, limit: int = 40) -> str:
     key or name of a megabyte read from a file cannot flood the terminal."""
     text = str(text)
     return text if len(text) <= limit else text[:limit] + "…"
+
+
+def some(items, limit: int = 8) -> str:
+    """``'a', 'b', 'c'`` — at most ``limit`` of ``items`` quoted, then how many more."""
+    items = [f"'{clip(item)}'" for item in items]
+    if len(items) <= limit:
+        return ", ".join(items)
+    return ", ".join(items[:limit]) + f" and {len(items) - limit} more"
 
 
 def suggest(word: str, choices, listing: bool = True) -> str:

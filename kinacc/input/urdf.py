@@ -295,9 +295,16 @@ def _robot(root: Element, file: str) -> Robot:
 
 
 def _name(element, tag, file) -> str:
+    """A link's or joint's name, checked against the names' character set
+    (:mod:`kinacc.input.names`): it becomes a pair or link name of the linkage."""
+    from .names import name_problem
+
     name = element.attrib.get("name")
     if not name:
         raise InputError(f"<{tag}> without a name", file=file, line=element.line)
+    problem = name_problem(name)
+    if problem is not None:
+        raise InputError(f"<{tag}> name '{clip(name)}': {problem}", file=file, line=element.line)
     return name
 
 

@@ -40,8 +40,6 @@ class Request:
 
 
 def _prepare(request: Request):
-    import os
-
     from ..analysis import load
     from ..input.catalog import resolve
     from ..input.limits import check_intervals
@@ -55,16 +53,25 @@ def _prepare(request: Request):
         if request.plot_components:
             check_path(request.plot_components, "--plot-components")
     path = resolve(request.linkage)
+    from .atomic import check_distinct
+
+    check_distinct({"--output": request.output, "--plot": request.plot,
+                    "--plot-components": request.plot_components},
+                   {"the linkage file": path, "the motion file": request.motion})
     if request.output is not None:
         from .atomic import check_output_path
 
         check_output_path(request.output)
-        if os.path.isfile(path) and os.path.exists(request.output) and os.path.samefile(path, request.output):
-            raise InputError("--output is the linkage file itself; give another file name",
-                             file=request.output)
     linkage, motion = load(path, request.motion)
     warn_radian_inputs(linkage, motion)
-    return linkage, motion
+    if request.at:
+        from dataclasses import replace
+
+        from ..input.values import within_range
+
+        at = _located(lambda: tuple(within_range(t, motion.grid) for t in request.at), path)
+        request = replace(request, at=at)
+    return linkage, motion, request
 
 
 def warn_radian_inputs(linkage, motion) -> None:
@@ -265,7 +272,7 @@ def compare(request: Request) -> None:
 
     Figures and the summary are gathered in one pass over the grid (:func:`_walk`), decimated
     for the figures; with ``--at`` or JSON/CSV output the reported samples are a second pass."""
-    linkage, motion = _prepare(request)
+    linkage, motion, request = _prepare(request)
     at = list(request.at) if request.at else None
     figures = "components" if request.plot_components else ("compare" if request.plot else None)
     walk = result = None
@@ -308,7 +315,7 @@ def solve(request: Request) -> None:
 
     Without ``--at`` the table is a summary per pair over the motion (:mod:`kinacc.derive.peaks`)
     unless ``--per-instant``; JSON and CSV hold every sample, streamed."""
-    linkage, motion = _prepare(request)
+    linkage, motion, request = _prepare(request)
     specs = ()
     if request.links and request.fmt == "csv":
         raise InputError("--links is not part of the CSV contract (one row per sample and pair); "

@@ -246,6 +246,13 @@ def follow(arm, motion, t, pose, q0, tol: Tolerances = DEFAULT, allow_switch: bo
         if kind == "jump":
             slot = _refine(arm, motion, t, cand, slots, k, tol)
             if slot is None:
+                condition = _condition(arm, cand[k - 1, slots[k - 1]])
+                if not condition <= tol.condition:   # no grid can help: say what it is
+                    raise AnalysisError(
+                        f"singular configuration: cond(J) = {condition:.3g} (limit "
+                        f"{tol.condition:g}); the branch cannot be followed from here (more "
+                        "--intervals cannot help: start the motion elsewhere, or choose another "
+                        "branch with --branch, see 'kinacc branches')", t=float(t[k - 1]))
                 raise AnalysisError(
                     f"the branch ceases to exist between t = {t[k - 1]:.6g} and {t[k]:.6g} s: "
                     f"the followed solution meets another and vanishes (workspace boundary), "
@@ -503,10 +510,18 @@ def _refine(arm, motion, t, cand, slots, k, tol):
     return None
 
 
+def _condition(arm, q) -> float:
+    """cond(J) of the weighted rate equations at configuration ``q`` (shape (6,))."""
+    from .kinematics import pair_axes, pair_screws
+
+    linkage = arm.problem.linkage
+    return float(arm.problem.conditions(pair_screws(linkage, pair_axes(linkage, q[None])))[0])
+
+
 def _verify(arm, t, Q, pose, chain=None):
     """Check (and polish) the followed solutions; each must reproduce its pose."""
     position, rotation = wrist.pose_errors(arm, Q, pose, chain)
-    bad = np.flatnonzero(~((position <= wrist.POSE_TOLERANCE) & (rotation <= wrist.POSE_TOLERANCE)))
+    bad = np.flatnonzero(~((position <= arm.position_tolerance) & (rotation <= wrist.POSE_TOLERANCE)))
     if bad.size:
         fixed, ok = _polish_rows(arm, Q[bad], pose[bad])
         Q = Q.copy()
@@ -514,7 +529,8 @@ def _verify(arm, t, Q, pose, chain=None):
         if not np.all(ok):
             k = int(bad[np.argmin(ok)])
             raise AnalysisError("the closed-form solution on the branch does not reproduce the "
-                                f"pose to {wrist.POSE_TOLERANCE:g} (a singular configuration)",
+                                f"pose to {arm.position_tolerance:.3g} {arm.linkage.length_unit} "
+                                f"and {wrist.POSE_TOLERANCE:g} rad (a singular configuration)",
                                 t=float(t[k]))
     return Q
 
@@ -525,7 +541,7 @@ def _polish_rows(arm, q, pose):
     for _ in range(wrist.POLISH_STEPS):
         q = wrist.wrap_angles(wrist._polish(arm, q, pose))
         position, rotation = wrist.pose_errors(arm, q, pose)
-        ok = (position <= wrist.POSE_TOLERANCE) & (rotation <= wrist.POSE_TOLERANCE)
+        ok = (position <= arm.position_tolerance) & (rotation <= wrist.POSE_TOLERANCE)
         if np.all(ok):
             break
     return q, ok

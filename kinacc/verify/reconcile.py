@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import csv
 import math
-import os
 import re
 
 import numpy as np
@@ -29,7 +28,7 @@ import numpy as np
 from ..analysis import Result
 from ..core.errors import InputError
 from ..core.record import frozen
-from ..input.source import suggest
+from ..input.source import clip, open_bounded, suggest
 from ..model.linkage import Linkage
 
 #: Largest CSV accepted: 1,000,001 rows of ten 12-character cells is ~130 MB. The rows are
@@ -63,7 +62,6 @@ LABELS = {"relative": "relative α", "reversed": "−α", "adams": "Adams-style 
           "magnitude": "|α|", "none": "none"}
 
 _NUMBER = re.compile(r"^[+-]?(?P<int>\d*)(?:\.(?P<frac>\d*))?(?:[eEdD](?P<exp>[+-]?\d+))?$")
-_UNIT = re.compile(r"^(?P<name>.*?)\s*[\[(](?P<unit>[^\[\]()]*)[\])]\s*$")
 _VELOCITY_WORDS = {
     "rad": ("rad/s", "rad/sec"),
     "deg": ("deg/s", "deg/sec", "°/s", "°/sec"),
@@ -204,6 +202,13 @@ class Inconsistency:
 # --------------------------------------------------------------------------- reading
 #: Largest number of data rows (the limit of grid intervals, plus one).
 MAX_ROWS = 1_000_001
+#: Largest number of columns of an export (a time column and one per pair; ten are usual).
+MAX_COLUMNS = 1_000
+#: Longest cell, in characters (a header such as ``JOINT_2.Acc.Mag [deg/s^2]`` needs ~40).
+MAX_CELL = 200
+#: Longest line, in bytes: MAX_COLUMNS cells of MAX_CELL characters (UTF-8: up to 4 bytes
+#: each) and their delimiters; a longer line is refused before it is held whole.
+MAX_LINE_BYTES = MAX_COLUMNS * (4 * MAX_CELL + 1) + 2
 #: Rows parsed into arrays at a time.
 READ_BLOCK = 50_000
 
@@ -292,7 +297,7 @@ def _layout(header, header_line, path, linkage, mapping, unit, time_column):
         if not key[0]:
             raise InputError(f"column {number} has no name", file=path, line=header_line)
         if key in seen:
-            raise InputError(f"column {number} '{key[0]}' repeats column {seen[key]}",
+            raise InputError(f"column {number} '{clip(key[0])}' repeats column {seen[key]}",
                              file=path, line=header_line)
         seen[key] = number
     time_index = _time_index(names, time_column, path, header_line)
@@ -404,40 +409,48 @@ class _open_export:
         self.path = path
 
     def __enter__(self):
-        path = self.path
-        if not os.path.exists(path):
-            raise InputError("no such file", file=path)
-        if os.path.isdir(path):
-            raise InputError("is a directory, not a CSV file", file=path)
-        size = os.path.getsize(path)
-        if size > MAX_FILE_BYTES:
-            raise InputError(f"file is too large ({size} bytes; the limit is {MAX_FILE_BYTES})",
-                             file=path)
-        try:
-            self.handle = open(path, "rb")  # closed by __exit__
-        except OSError as error:
-            raise InputError(f"cannot read: {error.strerror}", file=path) from None
+        # stat first: a device is refused and a named pipe opened without blocking
+        self.handle = open_bounded(self.path, MAX_FILE_BYTES, "a CSV file")  # closed by __exit__
         return self._lines()
 
     def __exit__(self, *exc):
         self.handle.close()
         return False
 
-    def _lines(self):
-        read = 0
-        for number, raw in enumerate(self.handle, 1):
-            read += len(raw)
-            if read > MAX_FILE_BYTES:
+    def _raw_lines(self):
+        """The file's lines as bytes, ends of any convention (``\\n``, ``\\r\\n``, and ``\\r``
+        alone: classic Mac exports) removed; each read bounded by :data:`MAX_LINE_BYTES`."""
+        carry = b""
+        while True:
+            chunk = self.handle.readline(MAX_LINE_BYTES + 1)
+            if not chunk:
+                if carry:
+                    yield carry
+                return
+            self.read += len(chunk)
+            if self.read > MAX_FILE_BYTES:
                 raise InputError(f"file is too large (more than {MAX_FILE_BYTES} bytes)",
                                  file=self.path)
+            ended = chunk.endswith(b"\n")
+            pieces = (carry + chunk.rstrip(b"\n").rstrip(b"\r") if ended else carry + chunk
+                      ).split(b"\r")
+            carry = b"" if ended else pieces.pop()
+            if len(carry) > MAX_LINE_BYTES:
+                raise InputError(f"a line longer than {MAX_LINE_BYTES} bytes (the limit: "
+                                 f"{MAX_COLUMNS} cells of {MAX_CELL} characters)", file=self.path)
+            yield from pieces
+
+    def _lines(self):
+        self.read = 0
+        for number, raw in enumerate(self._raw_lines(), 1):
             if b"\0" in raw:
                 raise InputError("is a binary file, not a CSV table", file=self.path)
             try:
                 text = raw.decode("utf-8-sig" if number == 1 else "utf-8")
             except UnicodeDecodeError as error:
-                raise InputError(f"is not UTF-8 text (byte {read - len(raw) + error.start})",
+                raise InputError(f"is not UTF-8 text (byte {error.start} of the line)",
                                  file=self.path, line=number) from None
-            yield text
+            yield text + "\n"
 
 
 def _rows(lines, path: str):
@@ -463,6 +476,13 @@ def _rows(lines, path: str):
     try:
         for cells in reader:
             line = skipped + reader.line_num
+            if len(cells) > MAX_COLUMNS:
+                raise InputError(f"this line has {len(cells)} cells; the limit is {MAX_COLUMNS} "
+                                 "columns", file=path, line=line)
+            longest = max(cells, key=len, default="")
+            if len(longest) > MAX_CELL:
+                raise InputError(f"a cell of {len(longest)} characters ('{clip(longest)}'); the "
+                                 f"limit is {MAX_CELL}", file=path, line=line)
             if not any(c.strip() for c in cells) or cells[0].lstrip().startswith("#"):
                 continue
             cells = [c.strip() for c in cells]
@@ -485,21 +505,39 @@ def _is_number(cell: str) -> bool:
 def _split_unit(cell: str, path, line, number):
     """``"1-2 [deg/s^2]"`` → ``("1-2", ("deg", "acceleration"))``; ``"1-2 [rad/s]"`` →
     ``("1-2", ("rad", "velocity"))``; ``"time (s)"`` → ``("time", "s")``."""
-    match = _UNIT.match(cell)
-    if not match or not match.group("name").strip():
+    split = _unit_suffix(cell)
+    if split is None:
         return cell.strip(), None
-    word = match.group("unit").strip().replace(" ", "").lower()
+    name, written = split
+    word = written.strip().replace(" ", "").lower()
     if word in ("s", "sec", "seconds"):
-        return match.group("name").strip(), "s"
+        return name, "s"
     for unit, spellings in _UNIT_WORDS.items():
         if word in spellings:
-            return match.group("name").strip(), (unit, "acceleration")
+            return name, (unit, "acceleration")
     for unit, spellings in _VELOCITY_WORDS.items():
         if word in spellings:
-            return match.group("name").strip(), (unit, "velocity")
-    raise InputError(f"column {number} '{cell}': unknown unit '{match.group('unit')}' (time "
+            return name, (unit, "velocity")
+    raise InputError(f"column {number} '{clip(cell)}': unknown unit '{clip(written)}' (time "
                      "in s; accelerations in rad/s^2 or deg/s^2, velocities in rad/s or deg/s)",
                      file=path, line=line)
+
+
+def _unit_suffix(cell: str):
+    """``"1-2 [deg/s^2]"`` → ``("1-2", "deg/s^2")``, or None without a bracketed suffix.
+
+    One pass from the end (a regular expression with a lazy name and optional spaces
+    backtracks quadratically on a cell of many spaces)."""
+    text = cell.rstrip()
+    if not text or text[-1] not in "])":
+        return None
+    opening = "[" if text[-1] == "]" else "("
+    start = text.rfind(opening)
+    inside = text[start + 1:-1]
+    if start < 0 or any(ch in inside for ch in "[]()"):
+        return None
+    name = text[:start].strip()
+    return (name, inside) if name else None
 
 
 def _time_index(names, time_column, path, line) -> int:
@@ -523,7 +561,7 @@ def _cell(text: str, path, line, number, name):
         place, digits = _last_place(text)
         value = float(text.replace("D", "E").replace("d", "e"))
     except ValueError:
-        raise InputError(f"column {number} '{name}': '{text}' is not a number", file=path,
+        raise InputError(f"column {number} '{name}': '{clip(text)}' is not a number", file=path,
                          line=int(line)) from None
     if not math.isfinite(value):
         raise InputError(f"column {number} '{name}': '{text}' is not a finite number", file=path,
