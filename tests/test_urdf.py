@@ -196,6 +196,11 @@ def _refused(tmp_path, urdf, motion=MOTION, extra=()):
      28, "joint 'flange': link 'forearm' is already the child of joint 'elbow' (a URDF is a tree)"),
     (('<robot name="three-axis arm">', '<robot name="three-axis arm" xmlns:xacro="http://www.ros.org/wiki/xacro">\n<xacro:macro name="m"/>'),
      3, "this is a xacro file; expand it first"),
+    # names become pair and link names: the same character set as a linkage file's
+    (('<joint name="elbow"', '<joint name="[link=https://example.org]x[/link]"'), 21,
+     "<joint> name '[link=https://example.org]x[/link]': the character '[' is not allowed"),
+    (('<link name="tool"/>', '<link name="tool\u202e"/>'), 7,
+     "the name holds the invisible or control character U+202E"),
 ])
 def test_bad_urdfs_are_refused_naming_line_and_element(tmp_path, change, line, message):
     old, new = change
