@@ -406,7 +406,9 @@ def _error(args, status):
 @pytest.mark.parametrize("command", ["solve", "branches"])
 def test_too_many_and_too_few_inputs(tmp_path, command):
     message = _error([command, _four_bar_with(tmp_path, "    O2: 360*t\n    O4: 60")], 2)
-    assert "linkage.yaml:37: key 'motion.inputs'" in message
+    lines = (linkage_dir() / "planar-four-bar.yaml").read_text().splitlines()
+    line = lines.index("  inputs:") + 2  # where the mapping under the file's 'inputs:' starts
+    assert f"linkage.yaml:{line}: key 'motion.inputs'" in message
     assert "needs 1 input (its mobility: 4 pairs − rank 3 of the loop equations" in message
     assert "but 2 pairs are driven (O2, O4); any one of O2, A, B, O4 could be the input" in message
     message = _error([command, _four_bar_with(tmp_path, "    {}", "none.yaml")], 2)

@@ -14,6 +14,7 @@ Every error names the file, line and key (:mod:`kinacc.input.source`).
 
 from __future__ import annotations
 
+from dataclasses import replace
 
 import numpy as np
 
@@ -45,13 +46,14 @@ from .values import PAIR_TYPES, expression, quantity, why_refused
 #: Largest deviation from orthonormality accepted for a rotation matrix (then re-orthonormalised).
 ROTATION_TOLERANCE = 1e-6
 
-_TOP = ("name", "description", "source", "units", "dh", "pairs", "links", "fixed", "tool", "base",
+_TOP = ("name", "description", "source", "units", "parameters", "dh", "pairs", "links", "fixed", "tool", "base",
         "motion")
 _BLANK = ("-", "–", "—", "")
 
 
-def load(path: str):
-    """Read the linkage file at ``path``.
+def load(path: str, given=None):
+    """Read the linkage file at ``path``; ``given`` (name → text or number) replaces the values
+    of named parameters (``--set``, :func:`kinacc.input.parameters.read`).
 
     Returns
     -------
@@ -64,15 +66,34 @@ def load(path: str):
         Anything wrong with the file, with its place.
     """
     root = read_document(path)
-    return build(root)
+    return build(root, given)
 
 
-def build(root: Located):
-    """Build the linkage and motion from a parsed document (see :func:`load`)."""
+def file_parameters(root: Located, given=None):
+    """The file's units and its named parameters (with ``given`` values in place).
+
+    Returns
+    -------
+    units : Units
+        With the parameters' values, the context every cell is read in.
+    parameters : dict of str → kinacc.input.parameters.Parameter
+    """
+    from .parameters import read
+
     top = root.mapping(required=("name", "motion"), optional=_TOP)
     if "units" not in top:
         raise root.error("missing key 'units' (e.g. units: {length: mm, angle: deg})")
     units = _units(top["units"])
+    if "parameters" not in top and not given:
+        return units, {}
+    parameters = read(top.get("parameters"), units, given, root.file)
+    return replace(units, parameters={n: p.value for n, p in parameters.items()}), parameters
+
+
+def build(root: Located, given=None):
+    """Build the linkage and motion from a parsed document (see :func:`load`)."""
+    top = root.mapping(required=("name", "motion"), optional=_TOP)
+    units, _parameters = file_parameters(root, given)
     name = top["name"].text()
     for free_text in ("description", "source"):
         if free_text in top:
@@ -251,9 +272,9 @@ def _dh_row(row: Located, cells: dict, units: Units) -> dict:
         if isinstance(value, str):
             body, _ = split_unit(value)
             try:
-                names = free_names(body)
+                names = free_names(body, units.parameters)
             except ExpressionError as error:
-                raise cell.error(why_refused(body, error)) from None
+                raise cell.error(why_refused(body, error, units.parameters)) from None
         if not names:
             out[f"{key}_offset"] = quantity(cell, kind, units)
             continue

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 import re
+from dataclasses import field
 
 from ..core.record import frozen
 
@@ -21,10 +22,12 @@ _SUFFIX = re.compile(r"^(?P<body>.*?)\s*(?<![A-Za-z_0-9])(?P<unit>deg|rad|mm|cm|
 
 @frozen
 class Units:
-    """The file's declared units."""
+    """The file's declared units, and the values of its named ``parameters:`` (name → number
+    in these units, :mod:`kinacc.input.parameters`): together, what a cell of the file means."""
 
     length: str = "mm"
     angle: str = "rad"
+    parameters: dict = field(default_factory=dict, compare=False)
 
     def factor(self, kind: str, unit: str | None = None) -> float:
         """Factor from ``unit`` (default: the file's unit of ``kind``) to output units."""

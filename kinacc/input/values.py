@@ -46,9 +46,9 @@ def quantity(node: Located, kind: str, units: Units) -> float:
     if unit is not None and kind == "number":
         raise node.error(f"a plain number is expected here, without a unit ('{unit}')")
     try:
-        number = constant_value(body)
+        number = constant_value(body, units.parameters)
     except ExpressionError as error:
-        raise node.error(why_refused(body, error)) from None
+        raise node.error(why_refused(body, error, units.parameters)) from None
     return finite(number, node) * units.factor(kind, unit)
 
 
@@ -69,9 +69,9 @@ def expression(node: Located, kind: str, units: Units, variable: str = "t") -> S
     elif not math.isfinite(text):  # a Python int beyond int64 would make np.isfinite raise
         raise node.error(f"expected a finite number; got {text}")
     try:
-        parsed = parse_expression(text, variable=variable)
+        parsed = parse_expression(text, variable=variable, parameters=units.parameters)
     except ExpressionError as error:
-        raise node.error(why_refused(text, error)) from None
+        raise node.error(why_refused(text, error, units.parameters)) from None
     return Scaled(parsed, units.factor(kind, unit))
 
 
@@ -79,9 +79,10 @@ _SPACED_WORD = re.compile(r"^(?P<body>.*\S)\s+(?P<word>[A-Za-z_]\w*)\s*$", re.S)
 _GLUED_UNIT = re.compile(r"^(?P<body>.*[0-9.)])(?P<word>mm|cm|m|in|deg|rad)\s*$", re.S)
 
 
-def why_refused(text, error: ExpressionError) -> str:
+def why_refused(text, error: ExpressionError, names=()) -> str:
     """The message for an expression that is refused; an unknown or glued-on unit word at
-    its end (``350 ft``, ``350mm``) is named as such rather than as a syntax error."""
+    its end (``350 ft``, ``350mm``) is named as such rather than as a syntax error (a word
+    among ``names``, the file's parameters, is not a unit)."""
     if not isinstance(text, str):
         return str(error)
     glued = _GLUED_UNIT.match(text)
@@ -91,7 +92,7 @@ def why_refused(text, error: ExpressionError) -> str:
     spaced = _SPACED_WORD.match(text)
     if spaced and _parses(spaced.group("body")):
         word = spaced.group("word")
-        if not word.isalpha() or word in ("t", "pi", "e") or word in FUNCTIONS:
+        if not word.isalpha() or word in ("t", "pi", "e") or word in FUNCTIONS or word in names:
             return f"{error} (a missing '*' before '{word}'?)"
         return f"unknown unit '{word}'{suggest(word, tuple(LENGTH) + tuple(ANGLE))}"
     return str(error)

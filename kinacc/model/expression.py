@@ -12,7 +12,8 @@ with ``ast.parse(text, mode="eval")`` only to obtain a syntax tree; that tree is
 walked by a whitelist: every node must be one of
 
 * a number literal (``int`` or ``float``; not ``bool``, complex, strings, bytes, ``None``),
-* a name: the variable, ``pi`` or ``e``,
+* a name: the variable, ``pi``, ``e`` or one of the named ``parameters`` given to the parser
+  (a linkage file's ``parameters:``, constants folded like ``pi``),
 * unary ``+``/``-``, binary ``+ - * / **`` (parentheses only group),
 * a call, by bare name with positional arguments and the right number of them, of one of
   :data:`FUNCTIONS`.
@@ -776,10 +777,11 @@ def _check_variable(variable):
 
 
 class _Compiler:
-    def __init__(self, text: str, variable: str | None, allow_unknown: bool):
+    def __init__(self, text: str, variable: str | None, allow_unknown: bool, parameters=None):
         self.text = text
         self.variable = variable
         self.allow_unknown = allow_unknown
+        self.parameters = parameters or {}
         self.names: set[str] = set()
         self.uses_variable = False
 
@@ -854,18 +856,21 @@ class _Compiler:
             return _Var(name)
         if name in CONSTANTS:
             return _Const(CONSTANTS[name])
+        if name in self.parameters:
+            return _Const(float(self.parameters[name]))
         if name in FUNCTIONS:
             raise ExpressionError(
                 f"function '{name}' must be called with arguments, e.g. {name}(...)")
         if self.allow_unknown:
             self.names.add(name)
             return _Var(name)
-        allowed = ([self.variable] if self.variable else []) + list(CONSTANTS)
+        allowed = ([self.variable] if self.variable else []) + list(CONSTANTS) + list(self.parameters)
         msg = (f"name {name!r} is not allowed (use {', '.join(allowed)} "
                f"or one of: {_FUNCTION_LIST})")
         if self.variable is None:
             msg = (f"name {name!r} is not allowed in a constant (use numbers, "
-                   f"{', '.join(CONSTANTS)} or one of: {_FUNCTION_LIST})")
+                   f"{', '.join(list(CONSTANTS) + list(self.parameters))} or one of: "
+                   f"{_FUNCTION_LIST})")
         import difflib
         close = difflib.get_close_matches(name, allowed + list(FUNCTIONS), n=1)
         if close:
@@ -958,7 +963,7 @@ class _Compiler:
                 f"function calls are only allowed for: {_FUNCTION_LIST}")
         name = func.id
         if name not in FUNCTIONS:
-            if name == self.variable or name in CONSTANTS:
+            if name == self.variable or name in CONSTANTS or name in self.parameters:
                 raise ExpressionError(
                     f"{name!r} is not a function (use * to multiply, e.g. {name}*(...))")
             msg = f"function {name!r} is not allowed"
@@ -1000,8 +1005,9 @@ def _check_depth(tree) -> None:
                 stack.append((child, depth + 1))
 
 
-def _compile(text, variable: str | None, allow_unknown: bool):
-    """Return ``(root, source, compiler)`` for expression text or a number."""
+def _compile(text, variable: str | None, allow_unknown: bool, parameters=None):
+    """Return ``(root, source, compiler)`` for expression text or a number; ``parameters``
+    (name → number) are named constants, folded like ``pi``."""
     if isinstance(text, (bool, np.bool_)) or not isinstance(text, (str, numbers.Real)):
         raise ExpressionError(f"expected a number or an expression, got {_describe(text)}")
     if not isinstance(text, str):
@@ -1013,7 +1019,7 @@ def _compile(text, variable: str | None, allow_unknown: bool):
         if not math.isfinite(v):
             shown = source if len(source) <= 30 else "a number too large for a float"
             raise ExpressionError(f"expected a finite number, got {shown}")
-        return _Const(v), source, _Compiler(source, variable, allow_unknown)
+        return _Const(v), source, _Compiler(source, variable, allow_unknown, parameters)
 
     source = text
     if len(text) > MAX_LENGTH:
@@ -1046,7 +1052,7 @@ def _compile(text, variable: str | None, allow_unknown: bool):
         raise ExpressionError(f"syntax error: {exc}") from None
 
     _check_depth(tree.body)
-    compiler = _Compiler(body, variable, allow_unknown)
+    compiler = _Compiler(body, variable, allow_unknown, parameters)
     try:
         root = compiler.build(tree.body)
     except RecursionError:  # pragma: no cover - depth is bounded above
@@ -1204,7 +1210,7 @@ class Expression:
         return v
 
 
-def parse_expression(text, variable: str = "t") -> Expression:
+def parse_expression(text, variable: str = "t", parameters=None) -> Expression:
     """Parse expression text (or a number) into an :class:`Expression`.
 
     Parameters
@@ -1215,6 +1221,9 @@ def parse_expression(text, variable: str = "t") -> Expression:
     variable : str, optional
         Name of the independent variable, any Python identifier (e.g. ``"θ1"``);
         default ``"t"``.  It may not be ``pi``, ``e`` or a function name.
+    parameters : mapping of str to float, optional
+        Named constants (a linkage file's ``parameters:``), folded like ``pi``; the caller
+        keeps them from shadowing the variable, the constants and the functions.
 
     Returns
     -------
@@ -1229,11 +1238,11 @@ def parse_expression(text, variable: str = "t") -> Expression:
         constant part that overflows or is undefined; or if ``text`` is of another type.
     """
     var = _check_variable(variable)
-    root, source, compiler = _compile(text, var, allow_unknown=False)
+    root, source, compiler = _compile(text, var, allow_unknown=False, parameters=parameters)
     return Expression(source, var, not compiler.uses_variable, root)
 
 
-def free_names(text) -> set[str]:
+def free_names(text, parameters=None) -> set[str]:
     """Names in an expression that are neither constants nor allowed functions.
 
     Used to find the joint variable of e.g. ``"theta1 - pi/2"``.  Names are returned in
@@ -1243,6 +1252,8 @@ def free_names(text) -> set[str]:
     ----------
     text : str, int or float
         The expression.
+    parameters : mapping of str to float, optional
+        Named constants, which are not free names.
 
     Returns
     -------
@@ -1255,17 +1266,19 @@ def free_names(text) -> set[str]:
         Under the same rules as :func:`parse_expression`, except that unknown names are
         allowed (calls of unknown functions are not).
     """
-    _root, _source, compiler = _compile(text, None, allow_unknown=True)
+    _root, _source, compiler = _compile(text, None, allow_unknown=True, parameters=parameters)
     return set(compiler.names)
 
 
-def constant_value(text) -> float:
+def constant_value(text, parameters=None) -> float:
     """The value of a constant expression such as ``"-pi/2"``.
 
     Parameters
     ----------
     text : str, int or float
         The expression; it may not contain any variable.
+    parameters : mapping of str to float, optional
+        Named constants it may use besides ``pi`` and ``e``.
 
     Returns
     -------
@@ -1277,6 +1290,6 @@ def constant_value(text) -> float:
         If the text is not a valid expression, or contains a name other than ``pi`` and
         ``e`` (such as ``t``).
     """
-    root, _source, _compiler = _compile(text, None, allow_unknown=False)
+    root, _source, _compiler = _compile(text, None, allow_unknown=False, parameters=parameters)
     assert root.is_const
     return root.c
