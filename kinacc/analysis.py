@@ -133,9 +133,11 @@ class Result:
         return np.linalg.norm(self.adams, axis=-1)
 
 
-def load(source: str):
+def load(source: str, given=None):
     """Read a linkage file: a path, or the name of a shipped example (``fanuc``, ``four-bar``,
-    a file stem of ``kinacc examples``), as the command line accepts it.
+    a file stem of ``kinacc examples``), as the command line accepts it; ``given`` (name → value,
+    e.g. ``{"crank": "45mm"}``, as ``--set`` gives them) replaces the values of the file's named
+    parameters (:mod:`kinacc.input.parameters`).
 
     The first stage of the pipeline: :func:`kinacc.input.catalog.resolve` finds the file,
     :func:`kinacc.input.loader.load` builds the model from it, and a linkage drawn in the
@@ -152,10 +154,18 @@ def load(source: str):
     InputError
         An unknown name, an unreadable file, anything wrong in it (with file, line and key).
     """
-    from .input import loader
     from .input.catalog import resolve
+    from .input.source import read_document
 
-    linkage, motion = loader.load(resolve(source))
+    return from_document(read_document(resolve(source)), given)
+
+
+def from_document(root, given=None):
+    """:func:`load` of a parsed linkage file (:func:`kinacc.input.source.read_document`): the
+    model built with the ``given`` parameter values, a ``pairs:`` drawing checked to close."""
+    from .input import loader
+
+    linkage, motion = loader.build(root, given)
     if linkage.reference is not None:
         check_reference_closure(linkage, linkage.reference)
     return linkage, motion

@@ -42,8 +42,31 @@ Examples:
 """
 
 
+def set_option(command):
+    """``--set NAME=VALUE`` (repeatable), on every command that reads a linkage."""
+    return click.option("--set", "given", multiple=True, metavar="NAME=VALUE",
+                        help="Give the file's parameter NAME this value instead (a number, "
+                             "optionally with a unit: crank=45mm); repeatable.")(command)
+
+
+def given_values(values) -> tuple:
+    """``--set`` values → ((name, value text), …) (:func:`kinacc.input.parameters.parse_setting`);
+    a name given twice is an input error."""
+    from .input.parameters import parse_setting
+
+    pairs = [parse_setting(value) for value in values]
+    names = [name for name, _ in pairs]
+    for name in names:
+        if names.count(name) > 1:
+            from .core.errors import InputError
+
+            raise InputError(f"--set {name} is given {names.count(name)} times; give it once")
+    return tuple(pairs)
+
+
 def analysis_options(command):
     """The options shared by ``solve`` and ``compare`` (``cli.md``)."""
+    command = set_option(command)
     command = click.option("--output", "-o", "output", metavar="PATH", default=None,
                            help="Write the table, JSON or CSV to PATH instead of stdout; the file "
                                 "is replaced only when complete.")(command)
@@ -115,13 +138,14 @@ def report_options(command):
     return command
 
 
-def _request(linkage, at, fmt, intervals, branch, plot, angle_unit, scale, quiet, **extra):
+def _request(linkage, at, fmt, intervals, branch, plot, angle_unit, scale, quiet, given,
+             **extra):
     from .report.display import Display
     from .report.run import Request
 
     return Request(linkage=linkage, at=tuple(at), fmt=fmt, intervals=intervals,
                    branch=parse_branch(branch), plot=plot, display=Display(angle_unit, scale),
-                   quiet=quiet, **extra)
+                   quiet=quiet, given=given_values(given), **extra)
 
 
 #: Young-generation threshold of the garbage collector in a ``kinacc`` process (CPython's
@@ -172,13 +196,13 @@ def main():
                    "O6+[0,0,80] a point of link 6 in its frame's coordinates, TCP the tool "
                    "frame's origin; comma-separated, repeatable. Table and JSON.")
 def solve(linkage, at, fmt, intervals, output, branch, allow_switch, plot, angle_unit, scale,
-          quiet, points):
+          quiet, points, given):
     """Full analysis of a linkage + motion file: pair positions, velocities, accelerations."""
     with errors_to_status():
         from .report import run
 
         run.solve(_request(linkage, at, fmt, intervals, branch, plot, angle_unit, scale, quiet,
-                           points=tuple(points), allow_branch_switch=allow_switch,
+                           given, points=tuple(points), allow_branch_switch=allow_switch,
                            output=output))
 
 
@@ -189,7 +213,7 @@ def solve(linkage, at, fmt, intervals, output, branch, allow_switch, plot, angle
               help="Also write a figure decomposing α# of each pair into its axial part (= α) "
                    "and the part E perpendicular to the axis.")
 def compare(linkage, at, fmt, intervals, output, branch, allow_switch, plot, angle_unit, scale,
-            quiet, plot_components):
+            quiet, plot_components, given):
     """Relative joint accelerations beside the Adams-style ones, and why they agree or differ.
 
     With --at, a table per instant; without, a summary over the whole motion: per pair the
@@ -199,7 +223,7 @@ def compare(linkage, at, fmt, intervals, output, branch, allow_switch, plot, ang
         from .report import run
 
         run.compare(_request(linkage, at, fmt, intervals, branch, plot, angle_unit, scale, quiet,
-                             plot_components=plot_components, allow_branch_switch=allow_switch,
+                             given, plot_components=plot_components, allow_branch_switch=allow_switch,
                              output=output))
 
 
@@ -213,6 +237,7 @@ Examples:
 
 @main.command(epilog=EPILOG_CHECK)
 @click.argument("linkage", metavar="NAME|FILE")
+@set_option
 @click.option("--samples", type=click.IntRange(min=1), default=None, metavar="N",
               help="Take finite differences around at most N grid instants, spread evenly "
                    "(default 100; the residual and identities are checked at every instant).")
@@ -220,7 +245,7 @@ Examples:
               show_default=True, help="table for people; json for programs.")
 @click.option("--intervals", type=click.IntRange(min=1), metavar="N",
               help="Override the number of time intervals of the motion's grid.")
-def check(linkage, samples, fmt, intervals):
+def check(linkage, given, samples, fmt, intervals):
     """Run the analysis and double-check it by independent routes: residuals, finite
     differences of positions and rates, rotation matrices instead of screws, and the identities
     of the Adams-style acceleration. Exit status 1 if any check fails."""
@@ -230,7 +255,7 @@ def check(linkage, samples, fmt, intervals):
         from .report import checks
         from .verify.check import DEFAULT_SAMPLES, verify
 
-        verification = verify(*load(linkage), intervals=intervals,
+        verification = verify(*load(linkage, dict(given_values(given))), intervals=intervals,
                               samples=samples or DEFAULT_SAMPLES)
         if fmt == "json":
             sys.stdout.write(checks.to_json(verification))
@@ -263,6 +288,7 @@ def _column_option(ctx, param, values):
 @main.command(epilog=EPILOG_RECONCILE)
 @click.argument("linkage", metavar="NAME|FILE")
 @click.argument("export", metavar="EXPORT.csv")
+@set_option
 @click.option("--column", "columns", multiple=True, metavar="PAIR=HEADER", callback=_column_option,
               help="Compare the column named HEADER with pair PAIR (repeatable). Columns named "
                    "as pairs need none.")
@@ -278,7 +304,7 @@ def _column_option(ctx, param, values):
               show_default=True, help="table for people; csv writes the relative values.")
 @click.option("--intervals", type=click.IntRange(min=1), metavar="N",
               help="Override the number of time intervals of the motion's grid.")
-def reconcile(linkage, export, columns, unit, time_column, slack, fmt, intervals):
+def reconcile(linkage, export, given, columns, unit, time_column, slack, fmt, intervals):
     """Say what each column of a CSV of joint angular accelerations exported from a multibody
     program (Adams, SolidWorks Motion) is — the relative α, −α, |α| or the Adams-style |α#| —
     and print the relative values at the same instants."""
@@ -289,7 +315,7 @@ def reconcile(linkage, export, columns, unit, time_column, slack, fmt, intervals
         from .verify.reconcile import DEFAULT_SLACK, check_times, read_export
         from .verify.reconcile import reconcile as classify
 
-        model, motion = load(linkage)
+        model, motion = load(linkage, dict(given_values(given)))
         table = read_export(export, model, columns, unit, time_column)
         check_times(table, motion.grid)
         result = analyse(model, motion, at=table.t, intervals=intervals)
@@ -312,17 +338,18 @@ Examples:
 
 @main.command(epilog=EPILOG_BRANCHES)
 @click.argument("linkage", metavar="NAME|FILE")
+@set_option
 @click.option("--at", "at", type=float, default=None, metavar="T",
               help="The instant (s); default: the start of the motion.")
 @click.option("--format", "fmt", type=click.Choice(("table", "json")), default="table",
               show_default=True)
-def branches(linkage, at, fmt):
+def branches(linkage, given, at, fmt):
     """Every solution of the position equations at an instant; the followed one is marked."""
     with errors_to_status():
         from .analysis import branches as branch_listing
         from .analysis import load
 
-        listing = branch_listing(*load(linkage), at=at)
+        listing = branch_listing(*load(linkage, dict(given_values(given))), at=at)
         if fmt == "json":
             import json
 
@@ -358,6 +385,81 @@ def examples(name, show):
         click.echo(describe(path))
         click.echo(f"file: {path}")
         click.echo(f"start from a copy: kinacc examples {name} --show > my-linkage.yaml")
+
+
+EPILOG_DESCRIBE = """\b
+Examples:
+  kinacc describe planar-four-bar
+  kinacc describe planar-four-bar --set crank=50
+  kinacc describe my-arm.yaml
+"""
+
+
+@main.command(epilog=EPILOG_DESCRIBE)
+@click.argument("linkage", metavar="NAME|FILE")
+@set_option
+def describe(linkage, given):
+    """What a linkage file means: its parameters, the values derived from them, and each link's
+    lengths and twists between its axes and the offsets along them."""
+    with errors_to_status():
+        from .input.catalog import resolve
+        from .report.description import describe_lines
+
+        for line in describe_lines(resolve(linkage), dict(given_values(given))):
+            click.echo(line)
+
+
+EPILOG_SWEEP = """\b
+Examples:
+  kinacc sweep planar-four-bar --vary crank=30:50:5
+  kinacc sweep planar-four-bar --vary crank=30:50:5 --vary coupler=110,120,130 --format csv
+  kinacc sweep planar-four-bar --vary crank=38:42 --samples 1000 --seed 7 --workers 2
+  kinacc sweep six-bar --vary arm=40mm:60mm:5mm --metric velocity --format json
+  kinacc sweep planar-four-bar --vary ground=100:200:20 --dask tcp://127.0.0.1:8786
+"""
+
+
+@main.command(epilog=EPILOG_SWEEP)
+@click.argument("linkage", metavar="NAME|FILE")
+@click.option("--vary", "vary", multiple=True, metavar="NAME=SPEC",
+              help="Vary parameter NAME over LOW:HIGH:STEP (HIGH included) or V1,V2,… (values "
+                   "may carry a unit: 30mm); repeatable: the grid of all combinations.")
+@click.option("--samples", type=click.IntRange(min=1), default=None, metavar="N",
+              help="Instead of the grid, N random variants: each NAME uniform in LOW:HIGH (or "
+                   "one of its values), seeded.")
+@click.option("--seed", type=int, default=0, show_default=True, metavar="N",
+              help="Seed of the --samples draws (the same seed, the same variants).")
+@set_option
+@click.option("--metric", "metrics", multiple=True, metavar="velocity|point=SPEC",
+              help="Also per variant: 'velocity', the peak |ω| of each pair; 'point=SPEC', the "
+                   "peak |a| of a point named as solve --points does (e.g. point=Ocoupler). "
+                   "Repeatable; CSV and JSON.")
+@click.option("--intervals", type=click.IntRange(min=1), metavar="N",
+              help="Override the number of time intervals of the motion's grid.")
+@click.option("--workers", type=int, default=None, metavar="N",
+              help="Run the variants in N local processes (default: all cores).")
+@click.option("--dask", metavar="ADDRESS",
+              help="Run the variants on the Dask scheduler at ADDRESS (tcp://host:8786) "
+                   "instead; needs pip install 'kinacc[dask]'.")
+@click.option("--format", "fmt", type=click.Choice(FORMATS), default="table",
+              show_default=True, help="table for people; json or csv (one row per variant).")
+@click.option("--output", "-o", "output", metavar="PATH", default=None,
+              help="Write the table, JSON or CSV to PATH instead of stdout; the file is "
+                   "replaced only when complete.")
+@click.option("--quiet", "-q", is_flag=True, help="No progress bar on stderr (for scripts).")
+def sweep(linkage, vary, samples, seed, given, metrics, intervals, workers, dask, fmt, output,
+          quiet):
+    """A design study: one analysis per variant of the file's parameters, one row per variant
+    (the values, ok / cannot assemble at t / singular at t, per pair the peak |α| and the
+    largest |α#| − |α| with their instants). A failed variant is a row; the study goes on."""
+    with errors_to_status():
+        from .report.sweep import SweepRequest
+        from .report.sweep import sweep as run_sweep
+
+        run_sweep(SweepRequest(linkage=linkage, vary=tuple(vary), given=given_values(given),
+                               samples=samples, seed=seed, metrics=tuple(metrics),
+                               intervals=intervals, workers=workers, dask=dask, fmt=fmt,
+                               output=output, quiet=quiet))
 
 
 class errors_to_status:

@@ -38,6 +38,8 @@ RESERVED = ("t",) + tuple(CONSTANTS) + tuple(FUNCTIONS)
 #: A value set on the command line: a number or constant expression and an optional unit, which
 #: may be glued on (``45mm``) or spaced (``45 mm``).
 _SET_VALUE = re.compile(r"^(?P<body>.*?[0-9.)\s])(?P<unit>mm|cm|m|in|deg|rad)\s*$", re.S)
+#: A number followed by a word that is no unit (``45ft``, ``45 ft``).
+_UNKNOWN_UNIT = re.compile(r"^(?P<body>.*?[0-9.)])\s*(?P<unit>[A-Za-z]+)\s*$", re.S)
 
 
 @frozen
@@ -233,12 +235,24 @@ def _given_value(name: str, value, kind: str, units: Units, file) -> float:
     try:
         number = constant_value(body)
     except ExpressionError as error:
-        units_hint = {"length": f" (units: {', '.join(LENGTH)})",
-                      "angle": f" (units: {', '.join(ANGLE)})"}.get(kind, "")
-        raise _given_error(name, value, why_refused(body, error) + units_hint, file) from None
+        word = _UNKNOWN_UNIT.match(body)
+        if word and _is_constant(word.group("body")):
+            known = {"length": LENGTH, "angle": ANGLE}.get(kind)
+            raise _given_error(name, value, f"unknown unit '{clip(word.group('unit'))}'" + (
+                f" (units of {kind}: {', '.join(known)})" if known else
+                f" ('{name}' is a plain number)"), file) from None
+        raise _given_error(name, value, why_refused(body, error), file) from None
     if not math.isfinite(number):
         raise _given_error(name, value, "expected a finite number", file)
     return number * _conversion(unit, units)
+
+
+def _is_constant(text: str) -> bool:
+    try:
+        constant_value(text)
+    except ExpressionError:
+        return False
+    return True
 
 
 def given_value(name: str, text: str, parameter: Parameter, units: Units, file=None) -> float:

@@ -160,6 +160,12 @@ def parse_document(text: str, file: str = "<string>") -> "Located":
     return Located(node, (), file, _Budget())
 
 
+def rewalk(root: "Located") -> "Located":
+    """The document of ``root`` again, with a new node budget: to build it once more (a sweep
+    builds one parsed file once per variant, :mod:`kinacc.derive.sweep`)."""
+    return Located(root.node, root.path, root.file, _Budget())
+
+
 class _Budget:
     """Per document: nodes reached so far, and a constructor for its scalars (its cache of
     constructed values lives and dies with the document)."""

@@ -33,6 +33,7 @@ class Request:
     quiet: bool = False
     points: tuple = ()
     output: str | None = None
+    given: tuple = ()
 
 
 def _prepare(request: Request):
@@ -58,7 +59,7 @@ def _prepare(request: Request):
         if os.path.isfile(path) and os.path.exists(request.output) and os.path.samefile(path, request.output):
             raise InputError("--output is the linkage file itself; give another file name",
                              file=request.output)
-    linkage, motion = load(path)
+    linkage, motion = load(path, dict(request.given))
     return linkage, motion
 
 
