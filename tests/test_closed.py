@@ -45,15 +45,16 @@ def _origins(linkage, q):
 A_, B_, C_, D_ = 40.0, 120.0, 80.0, 100.0  # crank, coupler, rocker, ground (planar-four-bar.yaml)
 
 
-def textbook_four_bar(theta2, omega2, alpha2):
-    """Open assembly of the 40/120/80/100 crank-rocker, written independently of kinacc.
+def textbook_four_bar(theta2, omega2, alpha2, dims=(A_, B_, C_, D_)):
+    """Open assembly of the 40/120/80/100 crank-rocker (or of crank, coupler, rocker, ground
+    ``dims``), written independently of kinacc.
 
     Position: Freudenstein's equation K1 cos θ4 − K2 cos θ2 + K3 = cos(θ2 − θ4) as the
     half-angle quadratic A t² + B t + C = 0, t = tan(θ4/2) (Norton's form); the root is the one
     whose triangle A, B, O4 turns the same way as in the file's drawing. Rates: the derivatives
     of the vector loop a e^{iθ2} + b e^{iθ3} = d + c e^{iθ4}, solved by hand.
     """
-    a, b, c, d = A_, B_, C_, D_
+    a, b, c, d = dims
     K1, K2, K3 = d / a, d / c, (a * a - b * b + c * c + d * d) / (2 * a * c)
     A = np.cos(theta2) - K1 - K2 * np.cos(theta2) + K3
     B = -2 * np.sin(theta2)

@@ -27,7 +27,13 @@ import re
 
 from ..core.errors import InputError
 from ..core.record import frozen
-from ..model.expression import CONSTANTS, FUNCTIONS, ExpressionError, constant_value, free_names
+from ..model.expression import (
+    CONSTANTS,
+    FUNCTIONS,
+    ExpressionError,
+    constant_value,
+    free_names,
+)
 from .source import Located, clip, finite, suggest
 from .units import ANGLE, LENGTH, Units, split_unit, unit_kind
 from .values import why_refused
@@ -37,9 +43,9 @@ RESERVED = ("t",) + tuple(CONSTANTS) + tuple(FUNCTIONS)
 
 #: A value set on the command line: a number or constant expression and an optional unit, which
 #: may be glued on (``45mm``) or spaced (``45 mm``).
-_SET_VALUE = re.compile(r"^(?P<body>.*?[0-9.)\s])(?P<unit>mm|cm|m|in|deg|rad)\s*$", re.S)
+_SET_VALUE = re.compile(r"^(?P<body>.*?[0-9.)\s])(?P<unit>mm|cm|m|in|deg|rad)\s*$", re.DOTALL)
 #: A number followed by a word that is no unit (``45ft``, ``45 ft``).
-_UNKNOWN_UNIT = re.compile(r"^(?P<body>.*?[0-9.)])\s*(?P<unit>[A-Za-z]+)\s*$", re.S)
+_UNKNOWN_UNIT = re.compile(r"^(?P<body>.*?[0-9.)])\s*(?P<unit>[A-Za-z]+)\s*$", re.DOTALL)
 
 
 @frozen

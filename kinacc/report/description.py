@@ -8,7 +8,6 @@ from __future__ import annotations
 
 from ..input.units import ANGLE
 
-
 #: Lengths and offsets below this fraction of the linkage's size are the arithmetic's rounding
 #: (an offset of -1.6e-30 mm between two normals that meet) and are shown as 0.
 NOISE = 1e-12
