@@ -171,15 +171,17 @@ def tables(linkage, rows, names):
     |α#| − |α|, each with its instant."""
     from rich.text import Text
 
-    from .table import _escape, _table
+    from .table import _escape, _note, _table
 
     out = []
-    for title, key in (("peak |α| [rad/s², P pairs: length/s²] (at t [s])", "peak_acceleration"),
+    unit = linkage.length_unit
+    for title, key in ((f"peak |α| [rad/s²; P pairs {unit}/s²] (at t [s])", "peak_acceleration"),
                        ("largest |α#| − |α| [rad/s²] (at t [s])", "peak_difference")):
-        table = _table(f"{linkage.name} — {len(rows)} variants: {title}")
+        out.append(_note(f"{linkage.name} — {len(rows)} variants: {title}"))
+        table = _table("")
         for name in names:
             table.add_column(_escape(name), justify="right")
-        table.add_column("status")
+        table.add_column("status", no_wrap=True)
         for pair in linkage.pairs:
             table.add_column(_escape(pair.name), justify="right")
         for row in rows:
