@@ -39,16 +39,17 @@ __version__ = "0.1.0"
 __all__ = ["Result", "analyse", "branches", "check", "load"]
 
 
-def load(source):
+def load(source, given=None):
     """Read a linkage file: a path, or a shipped example's name as ``kinacc examples`` lists
-    it (``"fanuc"``, ``"four-bar"``, ``"puma560"``, …).
+    it (``"fanuc"``, ``"four-bar"``, ``"puma560"``, …); ``given`` maps names of the file's
+    ``parameters:`` to values (``{"crank": 50}``, ``{"crank": "5 cm"}``), as ``--set`` does.
 
     Returns ``(linkage, motion)``; raises :class:`~kinacc.core.errors.InputError` naming the
     file, line and key of anything wrong. See :func:`kinacc.analysis.load`.
     """
     from .analysis import load as _load
 
-    return _load(source)
+    return _load(source, given)
 
 
 def analyse(linkage, motion, at=None, intervals=None, **options):

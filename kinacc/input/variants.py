@@ -55,7 +55,8 @@ def parse_vary(text: str, parameters: dict, units, file=None) -> Vary:
     ------
     InputError
         Not NAME=SPEC, an unknown or derived parameter (with the nearest name), a value of the
-        wrong unit, an empty range (HIGH below LOW, a step of 0 or less), an empty list.
+        wrong unit (these name ``file``), an empty range (HIGH below LOW, a step of 0 or
+        less), an empty list entry (these are about the option alone).
     """
     name, sep, spec = str(text).partition("=")
     name, spec = name.strip(), spec.strip()
@@ -78,27 +79,24 @@ def parse_vary(text: str, parameters: dict, units, file=None) -> Vary:
     if ":" in spec:
         pieces = spec.split(":")
         if len(pieces) not in (2, 3) or not all(p.strip() for p in pieces):
-            raise InputError(f"{shown}: a range is LOW:HIGH:STEP (or LOW:HIGH with --samples)",
-                             file=file)
+            raise InputError(f"{shown}: a range is LOW:HIGH:STEP (or LOW:HIGH with --samples)")
         low, high = value(pieces[0]), value(pieces[1])
         if not high >= low:
-            raise InputError(f"{shown}: the range is empty (HIGH {high:g} is below LOW {low:g})",
-                             file=file)
+            raise InputError(f"{shown}: the range is empty (HIGH {high:g} is below LOW {low:g})")
         if len(pieces) == 2:
             return Vary(name, (), low, high)
         step = value(pieces[2])
         if not step > 0:
             raise InputError(f"{shown}: the range is empty (the step must be above 0; got "
-                             f"{step:g})", file=file)
+                             f"{step:g})")
         count = int((high - low) / step + 1e-9) + 1
         if count > MAX_VARIANTS:
-            raise InputError(f"{shown}: {count} values is more than the limit of {MAX_VARIANTS}",
-                             file=file)
+            raise InputError(f"{shown}: {count} values is more than the limit of {MAX_VARIANTS}")
         digits = 12 - math.floor(math.log10(step))
         return Vary(name, tuple(round(low + k * step, digits) for k in range(count)), low, high)
     items = [item for item in spec.split(",")]
     if not all(item.strip() for item in items):
-        raise InputError(f"{shown}: an empty value in the list", file=file)
+        raise InputError(f"{shown}: an empty value in the list")
     return Vary(name, tuple(value(item) for item in items))
 
 
