@@ -228,8 +228,8 @@ def test_a_parameter_shadowed_in_a_dh_cell_is_not_its_variable(tmp_path):
     (["--set", "crnk=50"], "--set crnk=50: the file has no parameter 'crnk' (did you mean 'crank'?)"),
     (["--set", "crank=5deg"], "--set crank=5deg: 'crank' is a length; 'deg' is a unit of angle"),
     (["--set", "crank=5ft"], "--set crank=5ft: unknown unit 'ft' (units of length: mm, cm, m, in)"),
-    (["--set", "reach=5"], "--set reach=5: 'reach' is derived (reach: ground - crank); set crank, "
-                           "ground instead"),
+    (["--set", "reach=5"], ("--set reach=5: 'reach' is derived (reach: ground - crank); set crank, "
+                           "ground instead")),
     (["--set", "crank"], "--set 'crank': expected NAME=VALUE, e.g. --set crank=45mm"),
     (["--set", "crank=4", "--set", "crank=5"], "--set crank is given 2 times; give it once"),
     (["--set", "crank=100"], "key 'parameters.bx': division by zero"),

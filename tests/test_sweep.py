@@ -169,16 +169,16 @@ def test_samples_are_seeded_and_in_range():
 
 
 @pytest.mark.parametrize("args, message", [
-    (["--vary", "crnk=30:50:5"], "--vary crnk=30:50:5: the file has no parameter 'crnk' "
-                                 "(did you mean 'crank'?)"),
-    (["--vary", "crank=30deg:50:5"], "--vary crank=30deg:50:5: 'crank' is a length; 'deg' is a "
-                                     "unit of angle"),
+    (["--vary", "crnk=30:50:5"], ("--vary crnk=30:50:5: the file has no parameter 'crnk' "
+                                 "(did you mean 'crank'?)")),
+    (["--vary", "crank=30deg:50:5"], ("--vary crank=30deg:50:5: 'crank' is a length; 'deg' is a "
+                                     "unit of angle")),
     (["--vary", "crank=30ft:50:5"], "unknown unit 'ft' (units of length: mm, cm, m, in)"),
-    (["--vary", "crank=50:30:5"], "--vary crank=50:30:5: the range is empty (HIGH 30 is below "
-                                  "LOW 50)"),
+    (["--vary", "crank=50:30:5"], ("--vary crank=50:30:5: the range is empty (HIGH 30 is below "
+                                  "LOW 50)")),
     (["--vary", "crank=30:50:0"], "the range is empty (the step must be above 0; got 0)"),
-    (["--vary", "crank=30:50"], "--vary crank=30:50 has no step: give LOW:HIGH:STEP, or draw "
-                                "from the range with --samples N"),
+    (["--vary", "crank=30:50"], ("--vary crank=30:50 has no step: give LOW:HIGH:STEP, or draw "
+                                "from the range with --samples N")),
     (["--vary", "crank=30,,50"], "--vary crank=30,,50: an empty value in the list"),
     (["--vary", "crank"], "--vary crank: expected NAME=LOW:HIGH:STEP or NAME=V1,V2,…"),
     (["--vary", "reach=1:2:1"], "'reach' is derived (reach: ground - crank); vary crank, ground"),
