@@ -223,7 +223,8 @@ def compare(linkage, at, fmt, intervals, output, branch, allow_switch, plot, ang
         from .report import run
 
         run.compare(_request(linkage, at, fmt, intervals, branch, plot, angle_unit, scale, quiet,
-                             given, plot_components=plot_components, allow_branch_switch=allow_switch,
+                             given, plot_components=plot_components,
+                             allow_branch_switch=allow_switch,
                              output=output))
 
 

@@ -13,27 +13,12 @@ import math
 
 import numpy as np
 import pytest
-from click.testing import CliRunner
 
 from kinacc.analysis import analyse, load
-from kinacc.cli import main
 from kinacc.input.catalog import linkage_dir
 from kinacc.solve.kinematics import pair_axes
 from tests.conftest import FANUC_DH_ROWS, write
-from tests.test_closed import textbook_four_bar
-
-
-def _cli(*args):
-    return CliRunner().invoke(main, list(args))
-
-
-def _error(args, status=2) -> str:
-    result = _cli(*args)
-    assert result.exit_code == status, result.output
-    lines = result.stderr.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("kinacc: error: "), result.stderr
-    assert result.stdout == ""
-    return lines[0]
+from tests.test_closed import _cli, _error, textbook_four_bar
 
 
 def _csv(text: str):
@@ -216,7 +201,8 @@ def test_parameter_errors_name_the_place(tmp_path, old, new, needle, message):
 def test_a_parameter_shadowed_in_a_dh_cell_is_not_its_variable(tmp_path):
     """A DH cell's joint variable is its one name that is not a parameter."""
     text = (linkage_dir() / "fanuc-200ib.yaml").read_text().replace(
-        "units: {length: mm, angle: rad}\n", "units: {length: mm, angle: rad}\nparameters: {shift: 0}\n"
+        "units: {length: mm, angle: rad}\n",
+        "units: {length: mm, angle: rad}\nparameters: {shift: 0}\n"
     ).replace("[1,    theta1,  350", "[1,    theta1 + shift,  350")
     a = analyse(*load(write(tmp_path, text)), at=[1.0])
     b = analyse(*load("fanuc"), at=[1.0])
@@ -225,7 +211,8 @@ def test_a_parameter_shadowed_in_a_dh_cell_is_not_its_variable(tmp_path):
 
 # --------------------------------------------------------------------------- --set errors
 @pytest.mark.parametrize("args, message", [
-    (["--set", "crnk=50"], "--set crnk=50: the file has no parameter 'crnk' (did you mean 'crank'?)"),
+    (["--set", "crnk=50"],
+     "--set crnk=50: the file has no parameter 'crnk' (did you mean 'crank'?)"),
     (["--set", "crank=5deg"], "--set crank=5deg: 'crank' is a length; 'deg' is a unit of angle"),
     (["--set", "crank=5ft"], "--set crank=5ft: unknown unit 'ft' (units of length: mm, cm, m, in)"),
     (["--set", "reach=5"], ("--set reach=5: 'reach' is derived (reach: ground - crank); set crank, "

@@ -11,26 +11,11 @@ import math
 
 import numpy as np
 import pytest
-from click.testing import CliRunner
 
-from kinacc.cli import main
 from kinacc.derive.sweep import Study, run
 from kinacc.input.catalog import example
 from kinacc.input.variants import Vary, variants
-from tests.test_closed import textbook_four_bar
-
-
-def _cli(*args):
-    return CliRunner().invoke(main, list(args))
-
-
-def _error(args, status=2) -> str:
-    result = _cli(*args)
-    assert result.exit_code == status, result.output
-    lines = result.stderr.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("kinacc: error: "), result.stderr
-    assert result.stdout == ""
-    return lines[0]
+from tests.test_closed import _cli, _error, textbook_four_bar
 
 
 def _rocker(a, d=100.0, intervals=360):
@@ -149,7 +134,8 @@ def test_grid_values_read_as_typed():
     units, parameters = file_parameters(read_document(example("planar-four-bar")))
     assert parse_vary("crank=0:1:0.1", parameters, units).values == tuple(
         float(f"0.{k}") if k < 10 else 1.0 for k in range(11))
-    assert parse_vary("crank=3cm:5cm:5mm", parameters, units).values == (30.0, 35.0, 40.0, 45.0, 50.0)
+    assert parse_vary("crank=3cm:5cm:5mm", parameters, units).values == (
+        30.0, 35.0, 40.0, 45.0, 50.0)
     assert parse_vary("coupler=110,120 mm,13cm", parameters, units).values == (110.0, 120.0, 130.0)
 
 
