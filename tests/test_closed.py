@@ -395,7 +395,7 @@ def _four_bar_with(tmp_path, inputs, name="linkage.yaml"):
     return write(tmp_path, text, name)
 
 
-def _error(args, status):
+def _error(args, status=2):
     result = _cli(*args)
     assert result.exit_code == status, result.output
     lines = result.stderr.strip().splitlines()
