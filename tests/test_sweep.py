@@ -115,8 +115,9 @@ def test_dask_local_cluster_gives_the_serial_rows():
     assert [r["pairs"] for r in rows] == [r["pairs"] for r in serial]
 
 
-def test_dask_unreachable_is_one_line():
+def test_dask_unreachable_is_one_line(monkeypatch):
     pytest.importorskip("distributed")
+    monkeypatch.setattr("kinacc.derive.sweep.DASK_TIMEOUT", 1)
     line = _error(["sweep", "planar-four-bar", "--vary", "crank=30,40", "--dask",
                    "tcp://127.0.0.1:9"])
     assert "--dask tcp://127.0.0.1:9: cannot reach a Dask scheduler there" in line

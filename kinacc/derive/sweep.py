@@ -41,6 +41,8 @@ _PARSED: dict = {}
 #: Variants per chunk handed to a worker at most (and at least 1): small enough to balance the
 #: load and show progress, large enough that a chunk's round trip (~1 ms) is negligible.
 MAX_CHUNK = 32
+#: Seconds to wait for a Dask scheduler to answer (``--dask``).
+DASK_TIMEOUT = 10
 
 
 @frozen
@@ -223,7 +225,7 @@ def _run_dask(study: Study, variants: list, dask, progress) -> list:
     own = not isinstance(dask, Client)
     if own:
         try:
-            client = Client(dask, timeout="10s")
+            client = Client(dask, timeout=DASK_TIMEOUT)
         except (OSError, TimeoutError, ValueError) as error:
             raise InputError(f"--dask {dask}: cannot reach a Dask scheduler there ({error}); "
                              "start one with 'dask scheduler' (docs/cli.md)") from None
