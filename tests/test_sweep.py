@@ -189,3 +189,12 @@ def test_sweep_table_lists_every_variant():
     assert "largest |α#| − |α|" in result.stdout
     lines = [line for line in result.stdout.splitlines() if line.lstrip().startswith(("40", "50"))]
     assert len(lines) == 4 and all(" ok " in line for line in lines)
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_progress_counts_the_variants_to_the_total(workers):
+    """The progress callback (a bar on a terminal) goes from 0 to the number of variants."""
+    calls = []
+    run(_study(), GRID, workers=workers, progress=lambda done, total: calls.append((done, total)))
+    assert calls[0] == (0, len(GRID)) and calls[-1] == (len(GRID), len(GRID))
+    assert [done for done, _ in calls] == sorted(done for done, _ in calls)
