@@ -236,3 +236,26 @@ def test_set_on_reconcile(tmp_path):
     """reconcile reads the linkage with --set too: a bad name is refused before the export."""
     line = _error(["reconcile", "planar-four-bar", str(tmp_path / "none.csv"), "--set", "crnk=1"])
     assert "did you mean 'crank'?" in line
+
+
+# --------------------------------------------------------------------------- describe
+@pytest.mark.parametrize("name, lengths, twists, offsets", [
+    ("fanuc", [150, 250, 75, 0, 0], [90, 0, 90, 90, 90], {"3-4": 290, "4-5": 0}),
+    ("bennett", [50, 100 * math.sin(math.pi / 3), 50, 100 * math.sin(math.pi / 3)],
+     [30, 60, 30, 60], {"4-1": 0, "1-2": 0, "2-3": 0, "3-4": 0}),
+    ("planar-four-bar", [100, 40, 120, 80], [0, 0, 0, 0], {}),
+])
+def test_link_dimensions_are_the_tables(name, lengths, twists, offsets):
+    """Each link's common normal and twist are the DH table's |a| and |α| (the Bennett loop too,
+    which is not assembled at zero pair values), the offsets its d (1e-9)."""
+    from kinacc.derive.dimensions import link_dimensions, pair_offsets
+
+    linkage, _ = load(name)
+    dimensions = link_dimensions(linkage)
+    np.testing.assert_allclose([d.length for d in dimensions], lengths, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(np.degrees([d.twist for d in dimensions]), twists, rtol=0,
+                               atol=1e-9)
+    found = {o.pair: o.offset for o in pair_offsets(linkage) if o.offset is not None}
+    assert found.keys() == offsets.keys()
+    for pair, value in offsets.items():
+        assert abs(found[pair] - value) < 1e-9

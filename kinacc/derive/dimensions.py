@@ -12,8 +12,9 @@ child link's (DH's ``d``); with a parallel neighbour the foot is not defined and
 offset. The axes of a prismatic pair give only a direction: its lengths and offsets are not
 shown.
 
-They are computed from the axes in the configuration the file draws (``pairs:``) or at zero
-pair values (``dh:``), which the link's own geometry does not depend on.
+They are computed from each link's own frame, where its axes are fixed
+(:func:`_axis_in`), so they hold in any configuration — also for a ``dh:`` loop, which is not
+assembled at zero pair values.
 """
 
 from __future__ import annotations
@@ -21,7 +22,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..core.record import frozen
-from ..solve.kinematics import pair_axes
+from ..geometry.transform import invert
 
 #: |s_i × s_j| below this: parallel axes.
 PARALLEL = 1e-12
@@ -47,11 +48,12 @@ class PairOffset:
     offset: float | None
 
 
-def _axes(linkage):
-    q = np.array(linkage.reference if linkage.reference is not None
-                 else np.zeros(len(linkage.pairs)))
-    frames = pair_axes(linkage, q[None, :])[0]
-    return frames[:, :3, 3], frames[:, :3, 2]
+def _axis_in(pair, link):
+    """(point, unit vector) of ``pair``'s axis in the frame of ``link``, one of its two links:
+    in the parent's frame the axis frame is ``before`` (``Z(q)`` moves along and about its own
+    z), in the child's ``after⁻¹`` (``parent2child(q)⁻¹ · before · Z(q)``) — whatever q."""
+    frame = pair.before if link == pair.parent else invert(pair.after)
+    return frame[:3, 3], frame[:3, 2]
 
 
 def _incident(linkage, link):
@@ -60,20 +62,20 @@ def _incident(linkage, link):
 
 def link_dimensions(linkage) -> list:
     """Every two axes of every link, in link order (module docstring)."""
-    points, axes = _axes(linkage)
     out = []
     for link in linkage.links:
         carried = _incident(linkage, link)
         for a, i in enumerate(carried):
             for j in carried[a + 1:]:
-                cross = np.cross(axes[i], axes[j])
-                twist = float(np.arctan2(np.linalg.norm(cross), np.dot(axes[i], axes[j])))
+                (p_i, s_i), (p_j, s_j) = (_axis_in(linkage.pairs[k], link) for k in (i, j))
+                cross = np.cross(s_i, s_j)
+                twist = float(np.arctan2(np.linalg.norm(cross), np.dot(s_i, s_j)))
                 length = None
                 if "P" not in (linkage.pairs[i].kind, linkage.pairs[j].kind):
-                    gap = points[j] - points[i]
+                    gap = p_j - p_i
                     norm = np.linalg.norm(cross)
                     length = float(abs(gap @ cross) / norm if norm > PARALLEL
-                                   else np.linalg.norm(np.cross(gap, axes[i])))
+                                   else np.linalg.norm(np.cross(gap, s_i)))
                 out.append(LinkDimension(link, linkage.pairs[i].name, linkage.pairs[j].name,
                                          length, twist))
     return out
@@ -87,16 +89,26 @@ def _foot(p1, s1, p2, s2):
 
 
 def pair_offsets(linkage) -> list:
-    """The offset of every pair (module docstring), in pair order."""
-    points, axes = _axes(linkage)
+    """The offset of every revolute pair (module docstring), in pair order; None where it is
+    not defined (a P or H pair, whose offset moves with it; a parallel or prismatic neighbour;
+    a link with more or fewer than one other axis)."""
     out = []
     for i, pair in enumerate(linkage.pairs):
         feet = []
-        for link in (pair.parent, pair.child):
-            others = [j for j in _incident(linkage, link) if j != i]
-            if (len(others) != 1 or pair.kind == "P" or linkage.pairs[others[0]].kind == "P"
-                    or np.linalg.norm(np.cross(axes[i], axes[others[0]])) <= PARALLEL):
-                break
-            feet.append(_foot(points[i], axes[i], points[others[0]], axes[others[0]]))
+        if pair.kind == "R":
+            p_i, s_i = _axis_in(pair, pair.parent)
+            # the child's frame in the parent's at q = 0: a turn about the axis, which moves
+            # no foot along it
+            child = pair.before @ pair.after
+            for link in (pair.parent, pair.child):
+                others = [j for j in _incident(linkage, link) if j != i]
+                if len(others) != 1 or linkage.pairs[others[0]].kind == "P":
+                    break
+                p_j, s_j = _axis_in(linkage.pairs[others[0]], link)
+                if link == pair.child:
+                    p_j, s_j = child[:3, :3] @ p_j + child[:3, 3], child[:3, :3] @ s_j
+                if np.linalg.norm(np.cross(s_i, s_j)) <= PARALLEL:
+                    break
+                feet.append(_foot(p_i, s_i, p_j, s_j))
         out.append(PairOffset(pair.name, float(feet[1] - feet[0]) if len(feet) == 2 else None))
     return out

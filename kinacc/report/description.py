@@ -47,8 +47,7 @@ def describe_lines(path: str, given=None) -> list:
     if not parameters:
         lines.append("parameters: none (name dimensions under 'parameters:' to vary them, "
                      "docs/format.md)")
-    lines.append(f"links ({'as drawn' if linkage.reference is not None else 'DH'}; lengths in "
-                 f"{units.length}, twists in {units.angle}):")
+    lines.append(f"links (lengths in {units.length}, twists in {units.angle}):")
     dimensions = link_dimensions(linkage)
     link_width = max((len(d.link) for d in dimensions), default=0)
     for d in dimensions:
