@@ -198,3 +198,21 @@ def test_progress_counts_the_variants_to_the_total(workers):
     run(_study(), GRID, workers=workers, progress=lambda done, total: calls.append((done, total)))
     assert calls[0] == (0, len(GRID)) and calls[-1] == (len(GRID), len(GRID))
     assert [done for done, _ in calls] == sorted(done for done, _ in calls)
+
+
+def test_point_metric_is_the_closed_form():
+    """A point of the crank 40 mm from O2 (the pin A of the 40 mm crank), which turns at a
+    constant ω = 2π rad/s: |a| = ω² · 40 mm at every instant, whatever the crank's length
+    (1e-9 relative); the crank's peak velocity is ω."""
+    result = _cli("sweep", "planar-four-bar", "--vary", "crank=40,50", "--intervals", "12",
+                  "--workers", "1", "--format", "json", "--metric", "point=Ocrank+[40,0,0]",
+                  "--metric", "velocity")
+    assert result.exit_code == 0, result.stderr
+    rows = json.loads(result.stdout)["variants"]
+    omega = 2 * math.pi
+    assert len(rows) == 2
+    for row in rows:
+        (point,) = row["points"]
+        assert point["name"] == "Ocrank+[40,0,0]"
+        assert math.isclose(point["peak_acceleration"], omega**2 * 40.0, rel_tol=1e-9)
+        assert math.isclose(row["pairs"][0]["peak_velocity"], omega, rel_tol=1e-12)
