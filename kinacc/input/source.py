@@ -160,7 +160,7 @@ def parse_document(text: str, file: str = "<string>") -> "Located":
     return Located(node, (), file, _Budget())
 
 
-def rewalk(root: "Located") -> "Located":
+def rewalk(root: Located) -> Located:
     """The document of ``root`` again, with a new node budget: to build it once more (a sweep
     builds one parsed file once per variant, :mod:`kinacc.derive.sweep`)."""
     return Located(root.node, root.path, root.file, _Budget())
