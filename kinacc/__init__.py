@@ -39,17 +39,19 @@ __version__ = "0.1.0"
 __all__ = ["Result", "analyse", "branches", "check", "load"]
 
 
-def load(source, motion=None):
+def load(source, motion=None, given=None):
     """Read a linkage file: a path, or a shipped example's name as ``kinacc examples`` lists
     it (``"fanuc"``, ``"four-bar"``, ``"puma560"``, …); or a URDF (``"robot.urdf"``) with
-    ``motion``, the linkage file holding its motion (``docs/urdf.md``).
+    ``motion``, the linkage file holding its motion (``docs/urdf.md``). ``given`` maps names
+    of the file's ``parameters:`` to values (``{"crank": 50}``, ``{"crank": "5 cm"}``), as
+    ``--set`` does.
 
     Returns ``(linkage, motion)``; raises :class:`~kinacc.core.errors.InputError` naming the
     file, line and key of anything wrong. See :func:`kinacc.analysis.load`.
     """
     from .analysis import load as _load
 
-    return _load(source, motion)
+    return _load(source, motion, given)
 
 
 def analyse(linkage, motion, at=None, intervals=None, **options):

@@ -133,11 +133,13 @@ class Result:
         return np.linalg.norm(self.adams, axis=-1)
 
 
-def load(source: str, motion: str | None = None):
+def load(source: str, motion: str | None = None, given=None):
     """Read a linkage file: a path, or the name of a shipped example (``fanuc``, ``four-bar``,
     a file stem of ``kinacc examples``), as the command line accepts it; or a URDF robot
     description (``.urdf``) with ``motion``, a linkage file holding its motion
-    (:mod:`kinacc.input.urdf_form`).
+    (:mod:`kinacc.input.urdf_form`). ``given`` (name → value, e.g. ``{"crank": "45mm"}``, as
+    ``--set`` gives them) replaces the values of the file's named parameters
+    (:mod:`kinacc.input.parameters`).
 
     The first stage of the pipeline: :func:`kinacc.input.catalog.resolve` finds the file,
     :func:`kinacc.input.loader.load` builds the model from it, and a linkage drawn in the
@@ -154,11 +156,21 @@ def load(source: str, motion: str | None = None):
     InputError
         An unknown name, an unreadable file, anything wrong in it (with file, line and key).
     """
-    from .input import loader
     from .input.catalog import motion_source, resolve
+    from .input.source import read_document
 
     motion_file, urdf = motion_source(source, motion)
-    linkage, motion = loader.load(resolve(motion_file) if urdf is None else motion_file, urdf)
+    path = resolve(motion_file) if urdf is None else motion_file
+    return from_document(read_document(path), given, urdf)
+
+
+def from_document(root, given=None, urdf: str | None = None):
+    """:func:`load` of a parsed linkage file (:func:`kinacc.input.source.read_document`): the
+    model built with the ``given`` parameter values (and, for a ``--motion`` file, the
+    ``urdf`` robot), a ``pairs:`` drawing checked to close."""
+    from .input import loader
+
+    linkage, motion = loader.build(root, urdf, given)
     if linkage.reference is not None:
         check_reference_closure(linkage, linkage.reference)
     return linkage, motion

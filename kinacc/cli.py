@@ -65,8 +65,31 @@ def quiet_option(command):
                         help="No progress bar on stderr (for scripts).")(command)
 
 
+def set_option(command):
+    """``--set NAME=VALUE`` (repeatable), on every command that reads a linkage."""
+    return click.option("--set", "given", multiple=True, metavar="NAME=VALUE",
+                        help="Give the file's parameter NAME this value instead (a number, "
+                             "optionally with a unit: crank=45mm); repeatable.")(command)
+
+
+def given_values(values) -> tuple:
+    """``--set`` values → ((name, value text), …) (:func:`kinacc.input.parameters.parse_setting`);
+    a name given twice is an input error."""
+    from .input.parameters import parse_setting
+
+    pairs = [parse_setting(value) for value in values]
+    names = [name for name, _ in pairs]
+    for name in names:
+        if names.count(name) > 1:
+            from .core.errors import InputError
+
+            raise InputError(f"--set {name} is given {names.count(name)} times; give it once")
+    return tuple(pairs)
+
+
 def analysis_options(command):
     """The options shared by ``solve`` and ``compare`` (``cli.md``)."""
+    command = set_option(command)
     command = output_option(command)
     command = click.option("--intervals", type=click.IntRange(min=1), metavar="N",
                            help="Override the number of time intervals of the motion's grid "
@@ -163,13 +186,14 @@ def report_options(command):
     return command
 
 
-def _request(linkage, at, fmt, intervals, branch, plot, angle_unit, scale, quiet, **extra):
+def _request(linkage, at, fmt, intervals, branch, plot, angle_unit, scale, quiet, given,
+             **extra):
     from .report.display import Display
     from .report.run import Request
 
     return Request(linkage=linkage, at=tuple(at), fmt=fmt, intervals=intervals,
                    branch=parse_branch(branch), plot=plot, display=Display(angle_unit, scale),
-                   quiet=quiet, **extra)
+                   quiet=quiet, given=given_values(given), **extra)
 
 
 #: Young-generation threshold of the garbage collector in a ``kinacc`` process (CPython's
@@ -297,13 +321,13 @@ def main():
               help="Without --at, a table per grid instant instead of the summary per pair "
                    "(range, peak |velocity|, peak |α|).")
 def solve(linkage, motion, strict_limits, at, fmt, intervals, output, branch, allow_switch, plot,
-          angle_unit, scale, quiet, points, links, per_instant):
+          angle_unit, scale, quiet, points, links, per_instant, given):
     """Full analysis of a linkage + motion file: pair positions, velocities, accelerations."""
     with errors_to_status():
         from .report import run
 
         run.solve(_request(linkage, at, fmt, intervals, branch, plot, angle_unit, scale, quiet,
-                           points=tuple(points), links=links, allow_branch_switch=allow_switch,
+                           given, points=tuple(points), links=links, allow_branch_switch=allow_switch,
                            output=output, motion=motion, strict_limits=strict_limits,
                            per_instant=per_instant))
 
@@ -315,7 +339,7 @@ def solve(linkage, motion, strict_limits, at, fmt, intervals, output, branch, al
               help="Also write a figure decomposing α# of each pair into its axial part (= α) "
                    "and the part E perpendicular to the axis.")
 def compare(linkage, motion, strict_limits, at, fmt, intervals, output, branch, allow_switch, plot,
-            angle_unit, scale, quiet, plot_components):
+            angle_unit, scale, quiet, plot_components, given):
     """Relative joint accelerations beside the Adams-style ones, and why they agree or differ.
 
     With --at, a table per instant; without, a summary over the whole motion: per pair the
@@ -325,7 +349,7 @@ def compare(linkage, motion, strict_limits, at, fmt, intervals, output, branch, 
         from .report import run
 
         run.compare(_request(linkage, at, fmt, intervals, branch, plot, angle_unit, scale, quiet,
-                             plot_components=plot_components, allow_branch_switch=allow_switch,
+                             given, plot_components=plot_components, allow_branch_switch=allow_switch,
                              output=output, motion=motion, strict_limits=strict_limits))
 
 
@@ -372,6 +396,7 @@ def _check_output(output) -> None:
 @main.command(epilog=EPILOG_CHECK)
 @click.argument("linkage", metavar="NAME|FILE")
 @motion_option
+@set_option
 @click.option("--samples", type=click.IntRange(min=1), default=None, metavar="N",
               help="Take finite differences around at most N grid instants, spread evenly "
                    "(default 100; the residual and identities are checked at every instant).")
@@ -379,7 +404,7 @@ def _check_output(output) -> None:
 @click.option("--intervals", type=click.IntRange(min=1), metavar="N",
               help="Override the number of time intervals of the motion's grid.")
 @branch_option
-def check(linkage, motion, samples, fmt, output, quiet, intervals, branch):
+def check(linkage, motion, given, samples, fmt, output, quiet, intervals, branch):
     """Run the analysis and double-check it by independent routes: residuals, finite
     differences of positions and rates, rotation matrices instead of screws, and the identities
     of the Adams-style acceleration. Exit status 1 if any check fails."""
@@ -391,7 +416,7 @@ def check(linkage, motion, samples, fmt, output, quiet, intervals, branch):
         from .report.progress import progress_for
         from .verify.check import DEFAULT_SAMPLES, verify
 
-        model, motion = load(linkage, motion)
+        model, motion = load(linkage, motion, dict(given_values(given)))
         progress = progress_for(f"{model.name}: following the motion", quiet)
         try:
             verification = verify(model, motion, intervals=intervals,
@@ -433,6 +458,7 @@ def _column_option(ctx, param, values):
 @click.argument("linkage", metavar="NAME|FILE")
 @click.argument("export", metavar="EXPORT.csv")
 @motion_option
+@set_option
 @click.option("--column", "columns", multiple=True, metavar="PAIR=HEADER", callback=_column_option,
               help="Compare the column named HEADER with pair PAIR (repeatable). Columns named "
                    "as pairs need none.")
@@ -451,7 +477,7 @@ def _column_option(ctx, param, values):
 @output_option
 @branch_option
 @quiet_option
-def reconcile(linkage, export, motion, columns, unit, time_column, slack, fmt, intervals, output,
+def reconcile(linkage, export, motion, given, columns, unit, time_column, slack, fmt, intervals, output,
               branch, quiet):
     """Say what each column of a CSV of joint angular accelerations (or velocities) exported
     from a multibody program (Adams, SolidWorks Motion) is — the relative α, −α, |α| or the
@@ -465,7 +491,7 @@ def reconcile(linkage, export, motion, columns, unit, time_column, slack, fmt, i
 
         status = run(linkage, export, columns, unit, time_column,
                      DEFAULT_SLACK if slack is None else slack, fmt, intervals, output,
-                     parse_branch(branch), quiet, motion)
+                     parse_branch(branch), quiet, motion, dict(given_values(given)))
         if status:
             raise SystemExit(status)
 
@@ -492,7 +518,8 @@ Examples:
 @click.option("--frames", is_flag=True, help="Also draw every link frame's x/y/z axes.")
 @branch_option
 @motion_option
-def draw(linkage, motion, at, output, animate, steps, frames, branch):
+@set_option
+def draw(linkage, motion, given, at, output, animate, steps, frames, branch):
     """A picture of the linkage: links as segments between the pair axes, pair axes as labelled
     arrows, from forward kinematics of the solved configuration (a mistyped DH row or pair
     point shows at once). With --animate, a GIF over the motion."""
@@ -505,7 +532,7 @@ def draw(linkage, motion, at, output, animate, steps, frames, branch):
 
         check_distinct({"--output": output, "--animate": animate},
                        {"the linkage file": resolve(linkage), "the motion file": motion})
-        model, motion = load(linkage, motion)
+        model, motion = load(linkage, motion, dict(given_values(given)))
         if at is not None:
             at = _in_file(lambda: within_range(at, motion.grid), model.source)
         draw_linkage(model, motion, at=at, output=output, animate=animate, steps=steps,
@@ -525,11 +552,12 @@ Examples:
 @main.command(epilog=EPILOG_BRANCHES)
 @click.argument("linkage", metavar="NAME|FILE")
 @motion_option
+@set_option
 @click.option("--at", "at", type=InstantType(), default=None, metavar="T",
               help="The instant (s; a number or an expression such as pi/3); default: the "
                    "start of the motion.")
 @output_options()
-def branches(linkage, motion, at, fmt, output, quiet):
+def branches(linkage, motion, given, at, fmt, output, quiet):
     """Every solution of the position equations at an instant; the followed one is marked."""
     with errors_to_status():
         _check_output(output)
@@ -537,7 +565,7 @@ def branches(linkage, motion, at, fmt, output, quiet):
         from .analysis import load
         from .input.values import within_range
 
-        model, motion = load(linkage, motion)
+        model, motion = load(linkage, motion, dict(given_values(given)))
         if at is not None:
             at = _in_file(lambda: within_range(at, motion.grid), model.source)
         listing = branch_listing(model, motion, at=at)
@@ -629,6 +657,81 @@ def _in_file(function, path):
     except InputError as error:
         error.file = error.file or path
         raise
+
+
+EPILOG_DESCRIBE = """\b
+Examples:
+  kinacc describe planar-four-bar
+  kinacc describe planar-four-bar --set crank=50
+  kinacc describe my-arm.yaml
+"""
+
+
+@main.command(epilog=EPILOG_DESCRIBE)
+@click.argument("linkage", metavar="NAME|FILE")
+@set_option
+def describe(linkage, given):
+    """What a linkage file means: its parameters, the values derived from them, and each link's
+    lengths and twists between its axes and the offsets along them."""
+    with errors_to_status():
+        from .input.catalog import resolve
+        from .report.description import describe_lines
+
+        for line in describe_lines(resolve(linkage), dict(given_values(given))):
+            click.echo(line)
+
+
+EPILOG_SWEEP = """\b
+Examples:
+  kinacc sweep planar-four-bar --vary crank=30:50:5
+  kinacc sweep planar-four-bar --vary crank=30:50:5 --vary coupler=110,120,130 --format csv
+  kinacc sweep planar-four-bar --vary crank=38:42 --samples 1000 --seed 7 --workers 2
+  kinacc sweep six-bar --vary arm=40mm:60mm:5mm --metric velocity --format json
+  kinacc sweep planar-four-bar --vary ground=100:200:20 --dask tcp://127.0.0.1:8786
+"""
+
+
+@main.command(epilog=EPILOG_SWEEP)
+@click.argument("linkage", metavar="NAME|FILE")
+@click.option("--vary", "vary", multiple=True, metavar="NAME=SPEC",
+              help="Vary parameter NAME over LOW:HIGH:STEP (HIGH included) or V1,V2,… (values "
+                   "may carry a unit: 30mm); repeatable: the grid of all combinations.")
+@click.option("--samples", type=click.IntRange(min=1), default=None, metavar="N",
+              help="Instead of the grid, N random variants: each NAME uniform in LOW:HIGH (or "
+                   "one of its values), seeded.")
+@click.option("--seed", type=int, default=0, show_default=True, metavar="N",
+              help="Seed of the --samples draws (the same seed, the same variants).")
+@set_option
+@click.option("--metric", "metrics", multiple=True, metavar="velocity|point=SPEC",
+              help="Also per variant: 'velocity', the peak |ω| of each pair; 'point=SPEC', the "
+                   "peak |a| of a point named as solve --points does (e.g. point=Ocoupler). "
+                   "Repeatable; CSV and JSON.")
+@click.option("--intervals", type=click.IntRange(min=1), metavar="N",
+              help="Override the number of time intervals of the motion's grid.")
+@click.option("--workers", type=int, default=None, metavar="N",
+              help="Run the variants in N local processes (default: all cores).")
+@click.option("--dask", metavar="ADDRESS",
+              help="Run the variants on the Dask scheduler at ADDRESS (tcp://host:8786) "
+                   "instead; needs pip install 'kinacc[dask]'.")
+@click.option("--format", "fmt", type=click.Choice(FORMATS), default="table",
+              show_default=True, help="table for people; json or csv (one row per variant).")
+@click.option("--output", "-o", "output", metavar="PATH", default=None,
+              help="Write the table, JSON or CSV to PATH instead of stdout; the file is "
+                   "replaced only when complete.")
+@click.option("--quiet", "-q", is_flag=True, help="No progress bar on stderr (for scripts).")
+def sweep(linkage, vary, samples, seed, given, metrics, intervals, workers, dask, fmt, output,
+          quiet):
+    """A design study: one analysis per variant of the file's parameters, one row per variant
+    (the values, ok / cannot assemble at t / singular at t, per pair the peak |α| and the
+    largest |α#| − |α| with their instants). A failed variant is a row; the study goes on."""
+    with errors_to_status():
+        from .report.sweep import SweepRequest
+        from .report.sweep import sweep as run_sweep
+
+        run_sweep(SweepRequest(linkage=linkage, vary=tuple(vary), given=given_values(given),
+                               samples=samples, seed=seed, metrics=tuple(metrics),
+                               intervals=intervals, workers=workers, dask=dask, fmt=fmt,
+                               output=output, quiet=quiet))
 
 
 class errors_to_status:

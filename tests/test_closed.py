@@ -45,15 +45,16 @@ def _origins(linkage, q):
 A_, B_, C_, D_ = 40.0, 120.0, 80.0, 100.0  # crank, coupler, rocker, ground (planar-four-bar.yaml)
 
 
-def textbook_four_bar(theta2, omega2, alpha2):
-    """Open assembly of the 40/120/80/100 crank-rocker, written independently of kinacc.
+def textbook_four_bar(theta2, omega2, alpha2, dims=(A_, B_, C_, D_)):
+    """Open assembly of the 40/120/80/100 crank-rocker (or of crank, coupler, rocker, ground
+    ``dims``), written independently of kinacc.
 
     Position: Freudenstein's equation K1 cos θ4 − K2 cos θ2 + K3 = cos(θ2 − θ4) as the
     half-angle quadratic A t² + B t + C = 0, t = tan(θ4/2) (Norton's form); the root is the one
     whose triangle A, B, O4 turns the same way as in the file's drawing. Rates: the derivatives
     of the vector loop a e^{iθ2} + b e^{iθ3} = d + c e^{iθ4}, solved by hand.
     """
-    a, b, c, d = A_, B_, C_, D_
+    a, b, c, d = dims
     K1, K2, K3 = d / a, d / c, (a * a - b * b + c * c + d * d) / (2 * a * c)
     A = np.cos(theta2) - K1 - K2 * np.cos(theta2) + K3
     B = -2 * np.sin(theta2)
@@ -394,7 +395,7 @@ def _four_bar_with(tmp_path, inputs, name="linkage.yaml"):
     return write(tmp_path, text, name)
 
 
-def _error(args, status):
+def _error(args, status=2):
     result = _cli(*args)
     assert result.exit_code == status, result.output
     lines = result.stderr.strip().splitlines()
@@ -406,7 +407,9 @@ def _error(args, status):
 @pytest.mark.parametrize("command", ["solve", "branches"])
 def test_too_many_and_too_few_inputs(tmp_path, command):
     message = _error([command, _four_bar_with(tmp_path, "    O2: 360*t\n    O4: 60")], 2)
-    assert "linkage.yaml:37: key 'motion.inputs'" in message
+    lines = (linkage_dir() / "planar-four-bar.yaml").read_text().splitlines()
+    line = lines.index("  inputs:") + 2  # where the mapping under the file's 'inputs:' starts
+    assert f"linkage.yaml:{line}: key 'motion.inputs'" in message
     assert "needs 1 input (its mobility: 4 pairs − rank 3 of the loop equations" in message
     assert "but 2 pairs are driven (O2, O4); any one of O2, A, B, O4 could be the input" in message
     message = _error([command, _four_bar_with(tmp_path, "    {}", "none.yaml")], 2)

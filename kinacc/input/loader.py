@@ -49,14 +49,16 @@ from .values import PAIR_TYPES, expression, quantity, why_refused
 #: Largest deviation from orthonormality accepted for a rotation matrix (then re-orthonormalised).
 ROTATION_TOLERANCE = 1e-6
 
-_TOP = ("name", "description", "source", "units", "dh", "pairs", "model", "links", "fixed", "tool",
-        "base", "motion")
+_TOP = ("name", "description", "source", "units", "parameters", "dh", "pairs", "model", "links",
+        "fixed", "tool", "base", "motion")
 _BLANK = ("-", "–", "—", "")
 
 
-def load(path: str, urdf: str | None = None):
+def load(path: str, urdf: str | None = None, given=None):
     """Read the linkage file at ``path``; with ``urdf``, ``path`` holds the motion of that URDF
-    robot (``kinacc solve robot.urdf --motion motion.yaml``: :mod:`kinacc.input.urdf_form`).
+    robot (``kinacc solve robot.urdf --motion motion.yaml``: :mod:`kinacc.input.urdf_form`);
+    ``given`` (name → text or number) replaces the values of named parameters (``--set``,
+    :func:`kinacc.input.parameters.read`).
 
     Returns
     -------
@@ -69,19 +71,44 @@ def load(path: str, urdf: str | None = None):
         Anything wrong with the file, with its place.
     """
     root = read_document(path)
-    return build(root, urdf)
+    return build(root, urdf, given)
 
 
-def build(root: Located, urdf: str | None = None):
-    """Build the linkage and motion from a parsed document (see :func:`load`)."""
-    top = root.mapping(required=("motion",) if urdf else ("name", "motion"), optional=_TOP)
-    if urdf is not None:    # a --motion file: units default to the URDF's metres and radians
+def _top(root: Located, urdf: str | None):
+    """The top-level mapping; a ``--motion`` file (``urdf``) need not have a name."""
+    return root.mapping(required=("motion",) if urdf else ("name", "motion"), optional=_TOP)
+
+
+def file_parameters(root: Located, given=None, urdf: str | None = None):
+    """The file's units and its named parameters (with ``given`` values in place).
+
+    Returns
+    -------
+    units : Units
+        With the parameters' values, the context every cell is read in. A ``--motion`` file
+        (``urdf``) without ``units`` is in the URDF's metres and radians.
+    parameters : dict of str → kinacc.input.parameters.Parameter
+    """
+    from .parameters import read
+
+    top = _top(root, urdf)
+    if urdf is not None:
         from .urdf_form import check_motion_file
 
         check_motion_file(top, urdf)
     elif "units" not in top:
         raise root.error("missing key 'units' (e.g. units: {length: mm, angle: deg})")
     units = _units(top["units"]) if "units" in top else Units(length="m", angle="rad")
+    if "parameters" not in top and not given:
+        return units, {}
+    parameters = read(top.get("parameters"), units, given, root.file)
+    return replace(units, parameters={n: p.value for n, p in parameters.items()}), parameters
+
+
+def build(root: Located, urdf: str | None = None, given=None):
+    """Build the linkage and motion from a parsed document (see :func:`load`)."""
+    top = _top(root, urdf)
+    units, _parameters = file_parameters(root, given, urdf)
     name = top["name"].text() if "name" in top else None
     if name is not None:
         problem = title_problem(name)
@@ -303,9 +330,9 @@ def _dh_row(row: Located, cells: dict, units: Units) -> dict:
         if isinstance(value, str):
             body, _ = split_unit(value)
             try:
-                names = free_names(body)
+                names = free_names(body, units.parameters)
             except ExpressionError as error:
-                raise cell.error(why_refused(body, error)) from None
+                raise cell.error(why_refused(body, error, units.parameters)) from None
         if not names:
             out[f"{key}_offset"] = quantity(cell, kind, units)
             continue

@@ -165,7 +165,8 @@ def write_csv(export: Export, outcome: Reconciliation, file) -> None:
 
 
 def run(linkage: str, path: str, mapping, unit, time_column, slack: float, fmt: str = "table",
-        intervals=None, output=None, branch=None, quiet: bool = False, motion_file=None) -> int:
+        intervals=None, output=None, branch=None, quiet: bool = False, motion_file=None,
+        given=None) -> int:
     """``kinacc reconcile``: read the export, analyse at its instants piece by piece, classify,
     write the table or the CSV (to ``output`` atomically, else stdout).
 
@@ -190,7 +191,7 @@ def run(linkage: str, path: str, mapping, unit, time_column, slack: float, fmt: 
         if os.path.exists(output) and os.path.exists(path) and os.path.samefile(path, output):
             raise InputError("--output is the export itself; give another file name",
                              file=output)
-    model, motion = load(linkage, motion_file)
+    model, motion = load(linkage, motion_file, given)
     export = read_export(path, model, mapping, unit, time_column)
     check_times(export, motion.grid)
     progress = progress_for(f"{model.name}: following the motion", quiet)

@@ -37,6 +37,7 @@ class Request:
     motion: str | None = None
     strict_limits: bool = False
     per_instant: bool = False
+    given: tuple = ()
 
 
 def _prepare(request: Request):
@@ -62,7 +63,7 @@ def _prepare(request: Request):
         from .atomic import check_output_path
 
         check_output_path(request.output)
-    linkage, motion = load(path, request.motion)
+    linkage, motion = load(path, request.motion, dict(request.given))
     warn_radian_inputs(linkage, motion)
     if request.at:
         from dataclasses import replace
