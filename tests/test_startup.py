@@ -60,18 +60,26 @@ def test_plot_brings_matplotlib(tmp_path):
                                     "--plot", str(tmp_path / "f.png"), "--quiet")
 
 
-@pytest.mark.parametrize("args", [("solve", "fanuc", "--format", "json"),
+@pytest.mark.parametrize("args", [("solve", "fanuc", "--format", "json", "--at", "3.6"),
                                   ("solve", "four-bar", "--format", "csv", "--at", "0.35"),
                                   ("solve", "puma", "--format", "json", "--points", "O3", "--at", "1")])
 def test_json_and_csv_runs_skip_the_table_modules_pathlib_json_and_unicodedata(args):
-    assert imported(*args, among=LAZY) == set()
+    """A short run (a few instants) also leaves orjson, and the json package it loads, alone."""
+    assert imported(*args, among=LAZY + ("orjson",)) == set()
+
+
+def test_a_whole_motion_json_run_skips_the_table_modules_and_writes_by_orjson():
+    """The 361 samples of a shipped motion are past kinacc.report.number_text.SMALL numbers:
+    orjson writes them (and brings the json package, which is then no longer avoided)."""
+    assert imported("solve", "fanuc", "--format", "json", among=LAZY + ("orjson",)) == \
+        {"orjson", "json"}
 
 
 @pytest.mark.parametrize("fmt", ["json", "csv"])
 def test_compare_json_and_csv_need_only_the_verdicts(fmt):
     """compare's JSON and CSV carry the verdicts (kinacc.derive.verdict), nothing else of
     the table's modules; a short run leaves orjson (and the json package it loads) alone."""
-    assert imported("compare", "fanuc", "--format", fmt,
+    assert imported("compare", "fanuc", "--format", fmt, "--at", "3.6",
                     among=LAZY + ("orjson",)) == {"kinacc.derive.verdict"}
 
 

@@ -32,10 +32,12 @@ PROBES = (0.0, -0.0, 1.0, 2.0, -3.0, 0.1, 0.1 + 0.2, 1 / 3, 100.0, 123456789.0, 
           9.999999999999999e-10, 1e-10, 1.234e-20, 5e-324, 2.2250738585072014e-308,
           1.7976931348623157e308, -1.7976931348623157e308, 6.283185307179586, -2.5e-300)
 
-#: Arrays of fewer numbers are written by ``repr`` alone: importing orjson (~3 ms, with the
-#: json package it loads) costs more than it saves on them (~0.15 µs a number), and a short
-#: run (the 361 samples of a shipped motion) starts as fast as before.
-SMALL = 50_000
+#: Arrays of fewer numbers are written by ``repr`` alone (~0.5 µs a number here, against
+#: ~3.5 ms to import orjson with the json package it loads, then ~0.05 µs a number): a
+#: ``--at`` run (tens to hundreds of numbers) does without orjson, while a shipped motion's
+#: 361 samples (~36,000 numbers in compare's JSON) are written by it — measured in whole
+#: processes, interleaved: `compare fanuc --format json` 155 → 142 ms (SMALL 50,000 → 5,000).
+SMALL = 5_000
 
 _orjson = None  # the orjson module once it passed the probes, False if it is absent or failed
 
