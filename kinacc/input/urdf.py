@@ -35,7 +35,7 @@ from ..core.record import frozen
 from ..geometry.transform import from_rotation_translation, invert, rotation_from_rpy
 from ..model.linkage import Pair
 from .pair_form import axis_frame
-from .source import clip, suggest
+from .source import clip, read_bounded, suggest
 
 #: Largest URDF file read, in bytes. Real arm descriptions are 10–60 kB (the UR5 of
 #: example-robot-data: 12.6 kB); expat reads this much in ~0.1 s.
@@ -174,16 +174,7 @@ def read_robot(path: str) -> Robot:
     from defusedxml.ElementTree import DefusedXMLParser, ParseError
 
     shown = str(path)
-    if not os.path.isfile(path):
-        raise InputError("no such file" if not os.path.exists(path) else "is not a file",
-                         file=shown)
-    try:
-        with open(path, "rb") as handle:
-            raw = handle.read(MAX_URDF_BYTES + 1)
-    except OSError as error:
-        raise InputError(f"cannot read: {error.strerror}", file=shown) from None
-    if len(raw) > MAX_URDF_BYTES:
-        raise InputError(f"file is too large (more than {MAX_URDF_BYTES} bytes)", file=shown)
+    raw = read_bounded(path, MAX_URDF_BYTES, "a URDF file")  # devices refused, pipes unblocked
     builder = _Builder(shown)
     parser = DefusedXMLParser(target=builder, forbid_dtd=False, forbid_entities=True,
                               forbid_external=True)

@@ -182,11 +182,13 @@ def atomic_write(path, writer, *, binary: bool = False, encoding: str = "utf-8")
     folder = os.path.dirname(target) or "."
     permissions = stat.S_IMODE(os.stat(target).st_mode) if os.path.exists(target) else 0o666
     temporary = os.path.join(folder, f".{os.path.basename(target)}.{secrets.token_hex(4)}.tmp")
+    opened = False  # whether os.open ran: a signal may land before the next line does
     try:
-        descriptor = os.open(temporary, os.O_WRONLY | os.O_CREAT | os.O_EXCL, permissions)
-    except OSError as error:
-        raise InputError(f"cannot write: {error.strerror or error}", file=shown) from None
-    try:
+        try:
+            descriptor = os.open(temporary, os.O_WRONLY | os.O_CREAT | os.O_EXCL, permissions)
+        except OSError as error:
+            raise InputError(f"cannot write: {error.strerror or error}", file=shown) from None
+        opened = True
         if os.path.exists(target):
             os.chmod(descriptor, permissions)  # exactly the old permissions, whatever the umask
         with os.fdopen(descriptor, mode, **text_args) as handle:
@@ -195,10 +197,14 @@ def atomic_write(path, writer, *, binary: bool = False, encoding: str = "utf-8")
             os.fsync(handle.fileno())
         os.replace(temporary, target)
     except BaseException as error:
-        try:
-            os.unlink(temporary)
-        except OSError:
-            pass
+        # the temporary file exists unless os.open itself failed (then nothing was created,
+        # and a file of that name is not ours); a signal between os.open and `opened = True`
+        # is not an InputError, so the file is removed then too
+        if opened or not isinstance(error, InputError):
+            try:
+                os.unlink(temporary)
+            except OSError:
+                pass
         if isinstance(error, OSError):
             raise OutputError(f"cannot write: {describe_os_error(error)}", file=shown) from None
         raise
