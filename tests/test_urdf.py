@@ -288,6 +288,18 @@ def test_entities_are_refused_before_expansion(tmp_path, text, line):
     assert "root:" not in done.stderr            # nothing of /etc/passwd
 
 
+@pytest.mark.skipif(not __import__("os").path.exists("/dev/zero"), reason="needs /dev/zero")
+def test_a_device_named_as_a_urdf_is_refused_before_it_is_read(tmp_path):
+    """The one bounded reader (kinacc.input.source.read_bounded) serves URDFs too: a link to
+    /dev/zero would otherwise be read without end."""
+    (tmp_path / "zero.urdf").symlink_to("/dev/zero")
+    (tmp_path / "m.yaml").write_text(MOTION)
+    result = run("solve", tmp_path / "zero.urdf", "--motion", tmp_path / "m.yaml")
+    assert result.exit_code == 2, result.output
+    assert result.stderr.strip() == (f"kinacc: error: {tmp_path / 'zero.urdf'}: is a device, "
+                                     "not a URDF file; give a file")
+
+
 def test_size_and_element_bounds(tmp_path, monkeypatch):
     from kinacc.input import urdf
 
