@@ -371,3 +371,33 @@ def test_one_slot_declines_where_a_branch_meets_another(tmp_path):
     assert tracking._one_slot(arm, times, prescribed.pose, q0, tracking.DEFAULT) is None
     with pytest.raises(AnalysisError, match="two solutions meet"):   # at t = 0.5, a sample
         tracking.follow(arm, motion, times, prescribed.pose, q0)
+
+
+TWO_LINK = """name: planar 2R arm
+units: {length: mm, angle: deg}
+dh:
+  convention: distal
+  columns: [i, theta, d, a, alpha]
+  rows:
+    - [1, theta1, 0, 300, 0]
+    - [2, theta2, 0, 200, 0]
+motion:
+  time: {start: 0, stop: 2, intervals: 200}
+  inputs: {0-1: 30*t, 1-2: 45*sin(pi*t)}
+"""
+
+
+def test_a_serial_chain_with_every_pair_driven_has_one_solution_exactly(tmp_path):
+    """Forward analysis: nothing to solve, so one solution (the inputs), complete — not a
+    numeric search that 'may be incomplete' — and the count in the singular."""
+    path = tmp_path / "two-link.yaml"
+    path.write_text(TWO_LINK)
+    result = CliRunner().invoke(main, ["branches", str(path), "--at", "0.5", "--format", "json"])
+    assert result.exit_code == 0, result.output
+    listing = json.loads(result.stdout)
+    assert listing["complete"] is True and listing["method"] == "every pair driven"
+    (only,) = listing["solutions"]
+    assert only["positions"] == pytest.approx([math.radians(15.0), math.radians(45.0)], rel=1e-15)
+    assert listing["selected"] == 0 and only["condition_number"] == 1.0
+    table = CliRunner().invoke(main, ["branches", str(path)], env={"COLUMNS": "100"})
+    assert "1 solution (every pair driven)." in table.stdout

@@ -35,8 +35,10 @@ def _digits(column) -> str:
 def header(linkage, export: Export, slack: float) -> list:
     t = export.t
     lines = [
-        f"{linkage.name} — reconciling {export.file}: {len(t)} instants from "
-        f"{t.min():.6g} to {t.max():.6g} s, {len(export.columns)} "
+        f"{linkage.name} — reconciling {export.file}: "
+        + (f"1 instant, {t[0]:.6g} s, " if len(t) == 1 else
+           f"{len(t)} instants from {t.min():.6g} to {t.max():.6g} s, ")
+        + f"{len(export.columns)} "
         f"column{'s' if len(export.columns) != 1 else ''}",
         "our values are computed at the export's instants (off the grid exactly, not "
         "interpolated)",

@@ -431,7 +431,8 @@ def branch_table(listing: dict):
     from rich import box
     from rich.table import Table
 
-    caption = (f"{len(listing['solutions'])} solutions ({listing['method']}"
+    count = len(listing["solutions"])
+    caption = (f"{count} solution{'' if count == 1 else 's'} ({listing['method']}"
                + ("" if listing["complete"] else "; the list may be incomplete") + "). "
                + "► marks the branch the file follows."
                + (f" {listing['note']}" if listing.get("note") else ""))

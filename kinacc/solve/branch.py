@@ -41,6 +41,11 @@ def enumerate_solutions(problem: Problem, prescribed: Prescribed,
     Solutions
         Sorted by the pair variables (lexicographically, rounded), so indices are stable.
     """
+    if not problem.unknown and not problem.constraints:
+        # a serial chain with every pair driven (forward analysis): one configuration, given
+        q = np.zeros(len(problem.linkage.pairs))
+        q[list(problem.known)] = prescribed.q[0]
+        return Solutions((Solution(wrap(problem, q), None, 1.0),), True, "every pair driven")
     _register_closed_forms()
     for closed_form in CLOSED_FORMS:
         found = closed_form(problem, prescribed)
