@@ -34,7 +34,7 @@ from those below it (``docs/library.md``)::
     cli  →  report  →  derive | verify  →  analysis  →  input | solve  →  model  →  geometry  →  core
 """
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 
 __all__ = ["Result", "analyse", "branches", "check", "load"]
 
