@@ -674,10 +674,11 @@ def describe(linkage, given):
     """What a linkage file means: its parameters, the values derived from them, and each link's
     lengths and twists between its axes and the offsets along them."""
     with errors_to_status():
-        from .input.catalog import resolve
+        from .input.catalog import linkage_file
         from .report.description import describe_lines
 
-        for line in describe_lines(resolve(linkage), dict(given_values(given))):
+        path = linkage_file(linkage, "describe")
+        for line in describe_lines(path, dict(given_values(given))):
             click.echo(line)
 
 

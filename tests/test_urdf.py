@@ -388,3 +388,54 @@ motion:
     p = tip_closed_form(result.q) * 1000
     turned = np.stack([-p[:, 1], p[:, 0], p[:, 2]], -1) + [100, 0, 50]   # RotZ(π/2), then shift
     np.testing.assert_allclose(T[:, :3, 3], turned, atol=1e-10)
+
+
+@pytest.mark.parametrize("command", [["describe"], ["sweep", "--vary", "reach=1:2:1"]])
+def test_describe_and_sweep_say_how_to_give_a_urdf_parameters(arm, command):
+    """They read a linkage file's own parameters: a bare URDF is refused with the way to write
+    one (before, it was parsed as YAML: "YAML syntax error")."""
+    result = run(command[0], arm / "arm.urdf", *command[1:])
+    assert result.exit_code == 2, result.output
+    assert result.stderr.strip() == (
+        f"kinacc: error: {arm / 'arm.urdf'}: kinacc {command[0]} reads a linkage file, and a "
+        "URDF has no parameters of its own: write a linkage file with 'model: {urdf: arm.urdf}' "
+        "and its motion (docs/urdf.md), and give that")
+
+
+def test_parameters_in_a_model_file_reach_its_tool_and_a_sweep(arm):
+    """A 'model:' file's parameters work as in any linkage file: --set moves its tool point
+    along the URDF tool frame (checked against the closed form), and sweep runs its variants."""
+    (arm / "reach.yaml").write_text("""name: arm with a tool
+units: {length: m, angle: rad}
+parameters:
+  offset: 0.1 m
+model: {urdf: arm.urdf}
+tool: {translation: [0, 0, offset]}
+motion:
+  time: {start: 0, stop: 2, intervals: 10}
+  inputs: {waist: 0.5*t, shoulder: 0.8*sin(pi*t/2), elbow: 1.2*t}
+""")
+    for offset in (0.1, 0.25):
+        linkage, motion = load(str(arm / "reach.yaml"), given={"offset": str(offset)})
+        result = analyse(linkage, motion)
+        T = link_poses(linkage, result.q)[linkage.end_effector] @ linkage.tool
+        np.testing.assert_allclose(T[:, :3, 3],
+                                   tip_closed_form(result.q) + offset * result.axes[:, 2],
+                                   atol=1e-12)
+    described = run("describe", arm / "reach.yaml", "--set", "offset=0.25")
+    assert described.exit_code == 0, described.output
+    assert "offset = 0.25 m   (--set)" in described.stdout
+    swept = run("sweep", arm / "reach.yaml", "--vary", "offset=0.1,0.2", "--workers", "1",
+                "--format", "csv")
+    assert swept.exit_code == 0, swept.output
+    import csv
+    import io
+    import math
+
+    rows = list(csv.DictReader(io.StringIO(swept.stdout)))
+    assert [row["offset"] for row in rows] == ["0.1", "0.2"]      # one row per variant
+    for row in rows:   # shoulder = 0.8 sin(πt/2): peak |α| = 0.8 (π/2)² at t = 1
+        assert row["status"] == "ok"
+        assert float(row["shoulder.peak_acceleration"]) == pytest.approx(0.8 * (math.pi / 2) ** 2,
+                                                                        rel=1e-12)
+        assert float(row["shoulder.peak_acceleration_t"]) == 1.0

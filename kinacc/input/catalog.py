@@ -85,6 +85,8 @@ def describe(path) -> str:
         root = read_document(str(path)).mapping()
         if "description" in root:
             description = str(root["description"].scalar())
+        elif "name" in root:  # a file of one's own: its name, at least
+            description = str(root["name"].scalar())
     except Exception:  # a broken shipped file must not hide the others
         description = "(unreadable)"
     alias = f" ({aliases[stem]})" if stem in aliases else ""
@@ -110,6 +112,18 @@ def resolve(argument: str) -> str:
 def is_urdf(path: str) -> bool:
     """True for a robot description (a ``.urdf`` or ``.xml`` file) rather than a linkage file."""
     return str(path).lower().endswith((".urdf", ".xml"))
+
+
+def linkage_file(source: str, command: str) -> str:
+    """:func:`resolve`, for a command that reads a linkage file's own ``parameters:``
+    (``describe``, ``sweep``): a URDF has none, and is refused with the way to give one."""
+    path = resolve(source)
+    if is_urdf(path):
+        raise InputError(f"kinacc {command} reads a linkage file, and a URDF has no parameters "
+                         f"of its own: write a linkage file with 'model: {{urdf: "
+                         f"{os.path.basename(path)}}}' and its motion (docs/urdf.md), and give "
+                         "that", file=path)
+    return path
 
 
 def motion_source(source: str, motion: str | None):

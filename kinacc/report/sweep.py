@@ -59,7 +59,7 @@ def prepare(request: SweepRequest):
     from ..analysis import from_document
     from ..derive.points import parse_points
     from ..derive.sweep import Study
-    from ..input.catalog import resolve
+    from ..input.catalog import linkage_file
     from ..input.limits import check_intervals
     from ..input.loader import file_parameters
     from ..input.source import read_document, rewalk
@@ -74,7 +74,7 @@ def prepare(request: SweepRequest):
         from .atomic import check_output_path
 
         check_output_path(request.output)
-    path = resolve(request.linkage)
+    path = linkage_file(request.linkage, "sweep")
     root = read_document(path)
     given = dict(request.given)
     units, parameters = file_parameters(rewalk(root), given)
