@@ -182,7 +182,7 @@ def peaks_table(linkage, peaks, display: Display = Display(), motion=None, point
     table = _table(f"{linkage.name} — {peaks.samples} samples, t = {peaks.start:.6g} … "
                    f"{peaks.stop:.6g} s: range and peaks per pair")
     kind0 = bool(angular.all()) if len(angular) else True
-    headers = [("position min", 0), ("max", 0), ("peak |velocity|", 1), ("at t [s]", None),
+    headers = [("min", 0), ("max", 0), ("peak speed", 1), ("at t [s]", None),
                ("peak |α|", 2), ("at t [s]", None)]
     table.add_column("pair")
     table.add_column("type")
