@@ -50,3 +50,53 @@ def test_non_finite_numbers_keep_reprs_text():
     assert number_text.tokens(values, fast=True) == [repr(float(x)) for x in values]
     assert number_text.row_tokens(values.reshape(-1, 4), ",", fast=True)[:2] == [
         "1.0,nan,-inf,inf", "1e-07,1.0,nan,-inf"]
+
+
+HELD_BACK = r"""
+import os, signal, sys, types
+from kinacc.cli import Interrupted, _catch_signals
+from kinacc.report import number_text
+
+_catch_signals()
+seen = []
+
+
+class Finder:  # a stand-in orjson whose initialisation a SIGHUP interrupts
+    def find_spec(self, name, path=None, target=None):
+        if name != "orjson":
+            return None
+        import importlib.machinery
+        return importlib.machinery.ModuleSpec(name, self)
+
+    def create_module(self, spec):
+        return None
+
+    def exec_module(self, module):
+        try:
+            os.kill(os.getpid(), signal.SIGHUP)
+            for _ in range(1000):  # bytecodes: where a handler would run and raise
+                pass
+        except BaseException as error:
+            seen.append(type(error).__name__)
+            raise
+        seen.append("initialised")
+
+
+sys.meta_path.insert(0, Finder())
+try:
+    number_text._import_undisturbed()
+except Interrupted as stop:
+    print(seen, stop.signum == signal.SIGHUP)
+"""
+
+
+def test_a_signal_during_the_orjson_import_waits_for_its_end():
+    """orjson's extension module crashes (SIGSEGV) when kinacc's signal handler raises inside
+    its initialisation: the signal is held back until the import is over, then delivered."""
+    import subprocess
+    import sys
+
+    done = subprocess.run([sys.executable, "-c", HELD_BACK], capture_output=True, text=True,
+                          timeout=60)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == "['initialised'] True"

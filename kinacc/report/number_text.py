@@ -48,13 +48,53 @@ def _formatter():
     global _orjson
     if _orjson is None:
         try:
-            import orjson
+            orjson = _import_undisturbed()
         except ImportError:  # pragma: no cover - orjson is a dependency
             _orjson = False
         else:
             text = orjson.dumps(np.array(PROBES), option=orjson.OPT_SERIALIZE_NUMPY)
             _orjson = orjson if text[1:-1].decode("ascii").split(",") == _repr_tokens(PROBES) else False
     return _orjson
+
+
+#: The signals kinacc turns into an exception (:func:`kinacc.cli._catch_signals`).
+_SIGNALS = ("SIGINT", "SIGTERM", "SIGHUP")
+
+
+def _import_undisturbed():
+    """``import orjson`` with the signals kinacc catches held back until it is done.
+
+    Their handlers raise an exception in the main thread (so that ``--output``'s temporary file
+    is removed); raised while orjson's extension module initialises, it crashes the process
+    (a segmentation fault, seen about once in 30 SIGHUPs timed to land there). Here a signal
+    that arrives meanwhile is only noted, and delivered to its handler once the import is
+    over."""
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        import orjson  # handlers run in the main thread only: nothing to hold back here
+
+        return orjson
+    pending, saved = [], {}
+
+    def note(signum, frame):
+        pending.append(signum)
+
+    for name in _SIGNALS:
+        number = getattr(signal, name, None)
+        handler = signal.getsignal(number) if number is not None else None
+        if callable(handler):
+            saved[number] = handler
+            signal.signal(number, note)
+    try:
+        import orjson
+    finally:
+        for number, handler in saved.items():
+            signal.signal(number, handler)
+        for number in pending:
+            saved[number](number, None)
+    return orjson
 
 
 def _repr_tokens(values) -> list:
