@@ -89,12 +89,12 @@ MAX_DEPTH = 50
 """Deepest accepted nesting of operators and calls in the syntax tree."""
 
 MAX_EXPONENT = 100.0
+"""Largest accepted magnitude of a constant exponent."""
 
 #: Longest path through an expression's tree (a flat chain ``a + b + …`` is one nesting
 #: level but one tree level per operator): it bounds the recursion of compiling, evaluating
 #: and proving it smooth well below Python's stack limit.
 MAX_CHAIN = 200
-"""Largest accepted magnitude of a constant exponent."""
 
 CONSTANTS = {"pi": math.pi, "e": math.e}
 """Named constants an expression may use."""
