@@ -28,6 +28,17 @@ FANUC_DH_ROWS = """    - [0, -, -, 0, 0]
     - [5, theta5, 0, 0, -pi/2]
     - [6, theta6, 80, -, -]"""
 
+#: A planar 2R arm (links 300 and 200 mm, distal DH), as a file head: add its ``motion:``.
+PLANAR_2R_HEAD = """name: planar 2R arm
+units: {length: mm, angle: deg}
+dh:
+  convention: distal
+  columns: [i, theta, d, a, alpha]
+  rows:
+    - [1, theta1, 0, 300, 0]
+    - [2, theta2, 0, 200, 0]
+"""
+
 #: A SCARA-like RRRP arm (all axes parallel: a Schönflies chain), distal DH, as a file head.
 SCARA_HEAD = """units: {length: mm, angle: deg}
 dh:

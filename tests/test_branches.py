@@ -25,7 +25,7 @@ from kinacc.solve import wrist
 from kinacc.solve.branch import enumerate_solutions
 from kinacc.solve.kinematics import walk_transform
 from kinacc.solve.position import follow, prescribe
-from tests.conftest import FANUC_DH_ROWS, PUMA_DH_ROWS, write
+from tests.conftest import FANUC_DH_ROWS, PLANAR_2R_HEAD, PUMA_DH_ROWS, write
 
 PUMA_ROWS = PUMA_DH_ROWS
 FANUC_ROWS = FANUC_DH_ROWS
@@ -373,15 +373,7 @@ def test_one_slot_declines_where_a_branch_meets_another(tmp_path):
         tracking.follow(arm, motion, times, prescribed.pose, q0)
 
 
-TWO_LINK = """name: planar 2R arm
-units: {length: mm, angle: deg}
-dh:
-  convention: distal
-  columns: [i, theta, d, a, alpha]
-  rows:
-    - [1, theta1, 0, 300, 0]
-    - [2, theta2, 0, 200, 0]
-motion:
+TWO_LINK = PLANAR_2R_HEAD + """motion:
   time: {start: 0, stop: 2, intervals: 200}
   inputs: {0-1: 30*t, 1-2: 45*sin(pi*t)}
 """

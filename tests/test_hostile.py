@@ -17,7 +17,7 @@ import pytest
 from click.testing import CliRunner
 
 from kinacc.cli import main
-from tests.conftest import ROOT, write
+from tests.conftest import PLANAR_2R_HEAD, ROOT, write
 
 LINKAGES = ROOT / "linkages"
 
@@ -135,15 +135,7 @@ def test_axis_angle_rates_against_finite_differences():
     np.testing.assert_allclose(np.cross(omega, u), 0.0, atol=1e-15)  # ω along the axis
 
 
-POLE_ARM = """name: planar 2R arm
-units: {length: mm, angle: deg}
-dh:
-  convention: distal
-  columns: [i, theta, d, a, alpha]
-  rows:
-    - [1, theta1, 0, 300, 0]
-    - [2, theta2, 0, 200, 0]
-motion:
+POLE_ARM = PLANAR_2R_HEAD + """motion:
   time: {start: 0, stop: 2, intervals: 3}
   inputs: {0-1: "INPUT", 1-2: 10*t}
 """
