@@ -266,7 +266,9 @@ def _raise_interrupted(signum, frame):
 def _catch_signals() -> None:
     import signal
 
-    for name in ("SIGINT", "SIGTERM", "SIGHUP"):
+    from .core.errors import CAUGHT_SIGNALS
+
+    for name in CAUGHT_SIGNALS:
         number = getattr(signal, name, None)
         if number is not None and signal.getsignal(number) is not signal.SIG_IGN:
             signal.signal(number, _raise_interrupted)

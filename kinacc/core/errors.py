@@ -18,6 +18,10 @@ from __future__ import annotations
 #: terminal or a log (an unconnected-links message once ran to 187 KB).
 MAX_MESSAGE = 1000
 
+#: The signals a ``kinacc`` process turns into an exception (``kinacc.cli.Interrupted``), so
+#: that temporary files are removed and the exit status is 128 + the signal's number.
+CAUGHT_SIGNALS = ("SIGINT", "SIGTERM", "SIGHUP")
+
 
 def bounded(message: str, limit: int = MAX_MESSAGE) -> str:
     """``message`` cut to ``limit`` characters, saying how much was cut."""

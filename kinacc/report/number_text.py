@@ -57,10 +57,6 @@ def _formatter():
     return _orjson
 
 
-#: The signals kinacc turns into an exception (:func:`kinacc.cli._catch_signals`).
-_SIGNALS = ("SIGINT", "SIGTERM", "SIGHUP")
-
-
 def _import_undisturbed():
     """``import orjson`` with the signals kinacc catches held back until it is done.
 
@@ -72,6 +68,8 @@ def _import_undisturbed():
     import signal
     import threading
 
+    from ..core.errors import CAUGHT_SIGNALS
+
     if threading.current_thread() is not threading.main_thread():
         import orjson  # handlers run in the main thread only: nothing to hold back here
 
@@ -81,7 +79,7 @@ def _import_undisturbed():
     def note(signum, frame):
         pending.append(signum)
 
-    for name in _SIGNALS:
+    for name in CAUGHT_SIGNALS:
         number = getattr(signal, name, None)
         handler = signal.getsignal(number) if number is not None else None
         if callable(handler):
