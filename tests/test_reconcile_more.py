@@ -13,6 +13,7 @@ from click.testing import CliRunner
 
 from kinacc.analysis import analyse, analyse_chunks, load
 from kinacc.cli import main
+from kinacc.input.catalog import linkage_dir
 from kinacc.verify.reconcile import read_export, reconcile, reconcile_pieces
 
 TIMES = np.linspace(0.013, 0.987, 41)
@@ -151,6 +152,23 @@ def test_reconcile_output_branch_and_quiet(tmp_path, four_bar_at):
     assert "1-2 is −α of 1-2" in " ".join(other.stdout.split())
     same = _run("four-bar", path, "-o", path)
     assert same.exit_code == 2 and "--output is the export itself" in same.stderr
+
+
+def test_reconcile_output_never_replaces_the_linkage_file(tmp_path):
+    """As for solve and compare (kinacc.report.atomic.check_distinct): before, reconcile -o
+    onto the linkage file replaced it with the table, exit 0."""
+    import shutil
+
+    linkage = tmp_path / "fanuc.yaml"
+    shutil.copy(linkage_dir() / "fanuc-200ib.yaml", linkage)
+    before = linkage.read_bytes()
+    export = tmp_path / "export.csv"
+    export.write_text("t,1-2\n3.6,0.1\n")
+    result = _run(str(linkage), str(export), "-o", str(linkage))
+    assert result.exit_code == 2, result.output
+    assert result.stderr.strip() == (f"kinacc: error: {linkage}: --output would overwrite the "
+                                     "linkage file; give another file name")
+    assert linkage.read_bytes() == before
 
 
 def test_check_follows_another_branch():

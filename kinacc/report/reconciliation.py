@@ -187,12 +187,16 @@ def run(linkage: str, path: str, mapping, unit, time_column, slack: float, fmt: 
     from .progress import progress_for
 
     if output is not None:
-        from .atomic import check_output_path
+        from ..input.catalog import resolve
+        from .atomic import check_distinct, check_output_path
 
         check_output_path(output)
         if os.path.exists(output) and os.path.exists(path) and os.path.samefile(path, output):
             raise InputError("--output is the export itself; give another file name",
                              file=output)
+        # the same check as solve's and compare's: not onto the linkage or motion file either
+        check_distinct({"--output": output},
+                       {"the linkage file": resolve(linkage), "the motion file": motion_file})
     model, motion = load(linkage, motion_file, given)
     export = read_export(path, model, mapping, unit, time_column)
     check_times(export, motion.grid)
