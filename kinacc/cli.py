@@ -388,10 +388,15 @@ def _write(output, write) -> None:
     atomic_write(output, write)
 
 
-def _check_output(output) -> None:
+def _check_output(output, linkage, motion) -> None:
+    """``--output`` writable, and neither the linkage nor the motion file (as for ``solve``:
+    :func:`kinacc.report.atomic.check_distinct`)."""
     if output is not None:
-        from .report.atomic import check_output_path
+        from .input.catalog import resolve
+        from .report.atomic import check_distinct, check_output_path
 
+        check_distinct({"--output": output},
+                       {"the linkage file": resolve(linkage), "the motion file": motion})
         check_output_path(output)
 
 
@@ -412,7 +417,7 @@ def check(linkage, motion, given, samples, fmt, output, quiet, intervals, branch
     of the Adams-style acceleration. Exit status 1 if any check fails."""
     with errors_to_status():
         check_intervals(intervals)
-        _check_output(output)
+        _check_output(output, linkage, motion)
         from .analysis import load
         from .report import checks
         from .report.progress import progress_for
@@ -562,7 +567,7 @@ Examples:
 def branches(linkage, motion, given, at, fmt, output, quiet):
     """Every solution of the position equations at an instant; the followed one is marked."""
     with errors_to_status():
-        _check_output(output)
+        _check_output(output, linkage, motion)
         from .analysis import branches as branch_listing
         from .analysis import load
         from .input.values import within_range

@@ -123,3 +123,21 @@ def test_figures_of_a_long_grid_are_drawn_from_the_decimated_history(tmp_path, m
         assert at in kept.t
     run("solve", "fanuc", "--intervals", "2000", "--plot", str(tmp_path / "s.png"), "-q")
     assert (tmp_path / "s.png").stat().st_size > 10_000
+
+
+@pytest.mark.parametrize("command", ["check", "branches"])
+def test_check_and_branches_output_never_replaces_the_linkage_file(command, tmp_path):
+    """--output is checked against the linkage file as solve's is (before, `check FILE -o FILE`
+    replaced the linkage file with its table)."""
+    import shutil
+
+    from kinacc.input.catalog import linkage_dir
+
+    linkage = tmp_path / "four-bar.yaml"
+    shutil.copy(linkage_dir() / "planar-four-bar.yaml", linkage)
+    before = linkage.read_bytes()
+    result = CliRunner().invoke(main, [command, str(linkage), "-o", str(linkage), "-q"])
+    assert result.exit_code == 2, result.output
+    assert result.stderr.strip() == (f"kinacc: error: {linkage}: --output would overwrite the "
+                                     "linkage file; give another file name")
+    assert linkage.read_bytes() == before
