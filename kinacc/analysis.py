@@ -177,7 +177,13 @@ def from_document(root, given=None, urdf: str | None = None):
 
 
 def problem_for(linkage: Linkage, motion: Motion) -> Problem:
-    """The equations that ``motion`` poses for ``linkage``."""
+    """The equations that ``motion`` poses for ``linkage``, with its idle freedoms held
+    (:mod:`kinacc.solve.idle`: the problem's linkage then has the holding joints' charts)."""
+    if linkage.joints:
+        from .solve.idle import idle_freedoms
+
+        linkage, idle = idle_freedoms(linkage)
+        return Problem.build(linkage, motion.inputs.keys(), motion.pose is not None, idle)
     return Problem.build(linkage, motion.inputs.keys(), motion.pose is not None)
 
 
@@ -292,6 +298,8 @@ def branches(linkage: Linkage, motion: Motion, at=None) -> dict:
         selected = selected_index(problem, solutions, followed.q[0])
     except AnalysisError as error:
         note = f"the file's branch cannot be followed to t = {t:g}: {error.message}"
+    solved = problem.linkage
+    held = set(problem.held)
     return {
         "linkage": linkage.name,
         "t": t,
@@ -299,12 +307,30 @@ def branches(linkage: Linkage, motion: Motion, at=None) -> dict:
         "method": solutions.method,
         "selected": selected,
         "note": note,
-        "pairs": [p.name for p in linkage.pairs],
-        "driven": [linkage.pairs[i].name for i in problem.known],
-        "solutions": [{"index": k, "name": s.name, "positions": [float(x) for x in s.q],
+        "pairs": [name for name, *_ in solved.rows],
+        "driven": [name for name, _, comps, joint in solved.rows
+                   if comps[0] in problem.known and comps[0] not in held
+                   and (joint is None or joint.kind == "C")],
+        "solutions": [{"index": k, "name": s.name, "positions": listed_positions(solved, s.q),
                        "condition_number": float(s.condition)}
                       for k, s in enumerate(solutions.items)],
+        **({"idle_freedoms": [f.as_dict(solved) for f in problem.idle]} if problem.idle else {}),
     }
+
+
+def listed_positions(linkage: Linkage, q) -> list:
+    """The values of a configuration ``q`` (n,) per row of :attr:`Linkage.rows`: a pair's
+    variable, an S or U joint's rotation angle from the drawing (rad, in [0, π])."""
+    out = []
+    for _, _, comps, joint in linkage.rows:
+        if joint is None or joint.kind == "C":
+            out.append(float(q[comps[0]]))
+        else:
+            from .solve.chart import joint_transform
+
+            R = joint_transform(linkage, joint, np.asarray(q, dtype=float)[None, :])[0, :3, :3]
+            out.append(float(np.arccos(np.clip(0.5 * (np.trace(R) - 1.0), -1.0, 1.0))))
+    return out
 
 
 class Pieces:
@@ -416,6 +442,17 @@ def positions(problem: Problem, motion: Motion, at=None, intervals: int | None =
                            chunk or CHUNK)
     if tracked is not None:
         return tracked
+    from .solve.chart import movable
+
+    if movable(problem.linkage, problem.held):
+        # S joints: followed in windows, each in charts centred at its start (the reported
+        # instants among the grid's, so that no solution is continued in a far chart)
+        if at is not None:
+            times = np.union1d(times, at)
+        Q = _follow_charted(problem, motion, times, branch, tol, progress)
+        if at is None:
+            return times, Q, ()
+        return at, Q[np.searchsorted(times, at)], ()
     # the batched continuation's last bits depend on where its pieces start (its predictors
     # do), so its pieces are always CHUNK long: a smaller ``chunk`` changes only the rates'
     Q = _follow_in_chunks(problem, motion, times, branch, tol, CHUNK, progress)
@@ -442,6 +479,47 @@ def _follow_in_chunks(problem, motion, times, branch, tol, chunk, progress=None)
                 progress(offset + done, total)
         Q[start:start + len(piece)] = follow(problem, motion, prescribed, q, tol, progress=report)
         q = Q[start + len(piece) - 1]
+    return Q
+
+
+#: Windows of :func:`_follow_charted`: the first one's intervals.
+FIRST_WINDOW = 16
+
+
+def _follow_charted(problem, motion, times, branch, tol, progress=None):
+    """:func:`kinacc.solve.batch.follow` along ``times`` for a linkage with S joints, in
+    windows (:mod:`kinacc.solve.chart`): each window is followed in charts centred at its
+    first sample and ends where a joint's middle angle passes ``chart.RECHART``; its
+    solutions are stored in the file's charts. A window grows while it needs no re-charting
+    and shrinks where it fails (a real failure is then raised by the per-sample path of a
+    window of two samples, at its instant)."""
+    from .solve.chart import RECHART, movable, recharted, to_chart
+
+    linkage = problem.linkage
+    joints = movable(linkage, problem.held)
+    middles = [joint.components[1] for joint in joints]
+    N = len(times)
+    Q = np.empty((N, len(linkage.pairs)))
+    Q[0] = checked_start(problem, motion, branch, prescribe(problem, motion, times[:1]), tol)
+    j, window = 0, FIRST_WINDOW
+    while j < N - 1:
+        local, q_local = recharted(linkage, Q[j], joints)
+        here = problem.with_linkage(local)
+        stop = min(N - 1, j + window)
+        try:
+            W = follow(here, motion, prescribe(here, motion, times[j:stop + 1]), q_local, tol)
+        except AnalysisError:
+            if window <= 2:
+                raise
+            window = max(2, window // 4)
+            continue
+        turned = np.flatnonzero(np.max(np.abs(W[1:, middles]), axis=1) > RECHART)
+        k = int(turned[0]) + 1 if turned.size else len(W) - 1
+        Q[j + 1:j + k + 1] = to_chart(local, linkage, W[1:k + 1], Q[j], joints)
+        window = min(CHUNK, 2 * window if k == len(W) - 1 else max(FIRST_WINDOW, 2 * k))
+        j += k
+        if progress is not None:
+            progress(j, N - 1)
     return Q
 
 
@@ -496,6 +574,13 @@ def rates(problem: Problem, motion: Motion, t, Q, tol: Tolerances = DEFAULT) -> 
     Q = np.array(Q, dtype=float)
     Q[:, list(problem.known)] = prescribed.q
     screws = screws_at(linkage, Q)
+    if linkage.joints:
+        from .solve.chart import local_screws, movable
+        from .solve.kinematics import link_poses
+
+        joints = movable(linkage, problem.held)
+        if joints:   # S joints' rates in charts centred at each instant (never singular)
+            screws = local_screws(linkage, link_poses(linkage, Q), screws, joints)
     J = problem.jacobian(screws)
     known, unknown = list(problem.known), list(problem.unknown)
 

@@ -121,7 +121,7 @@ def build(root: Located, urdf: str | None = None, given=None):
     if len(forms) != 1 and urdf is None:
         raise root.error("give the linkage either as a 'dh' table, as 'pairs' or as a "
                          "'model' (exactly one)")
-    reference, limits, chain = None, None, None
+    reference, limits, chain, joints = None, None, None, ()
     if urdf is not None or "model" in top:
         from .urdf_form import model_linkage
 
@@ -143,8 +143,8 @@ def build(root: Located, urdf: str | None = None, given=None):
             if key in top:
                 raise top[key].error(f"'{key}' is not used by the 'pairs' form (the reference "
                                      "configuration is drawn in the ground frame)")
-        pairs, links, fixed, reference = pairs_linkage(top["pairs"], top.get("links"),
-                                                       top.get("fixed"), units, root)
+        pairs, links, fixed, reference, joints = pairs_linkage(top["pairs"], top.get("links"),
+                                                               top.get("fixed"), units, root)
         end_link = None
     check_pairs(len(pairs), next((top[key] for key in ("dh", "pairs", "model") if key in top), root))
     tool = _transform(top["tool"], units) if "tool" in top else np.eye(4)
@@ -153,7 +153,8 @@ def build(root: Located, urdf: str | None = None, given=None):
     linkage = Linkage(name=name, length_unit=units.length, pairs=tuple(pairs), links=tuple(links),
                       fixed=fixed, end_effector=end_link, tool=tool, source=root.file,
                       reference=None if reference is None else
-                      tuple(reference[i] for i in range(len(pairs))), limits=limits)
+                      tuple(reference[i] for i in range(len(pairs))), limits=limits,
+                      joints=tuple(joints))
     if "tool" in top and linkage.is_closed:
         raise top["tool"].error("a closed linkage has no end-effector tool; remove 'tool'")
     motion = _motion(top["motion"], linkage, units, reference)

@@ -29,7 +29,10 @@ from .names import first_look_alike, look_alike_message
 from .source import Located, some, suggest
 from .values import PAIR_TYPES, quantity
 
-_PAIR_KEYS = ("name", "type", "joins", "axis", "point", "position", "pitch")
+_PAIR_KEYS = ("name", "type", "joins", "axis", "axes", "point", "position", "pitch")
+#: Pairs of several freedoms (:mod:`kinacc.model.composition`) and what each is given by.
+JOINT_TYPES = {"S": "S", "spherical": "S", "U": "U", "universal": "U", "C": "C",
+               "cylindrical": "C"}
 #: An axis shorter than this (before normalisation) is an input error: it has no direction.
 MIN_AXIS_LENGTH = 1e-9
 
@@ -52,6 +55,9 @@ def pairs_linkage(pairs_node: Located, links_node, fixed_node, units, root: Loca
     fixed : str
     reference : dict of int → float
         Each pair's value in the reference configuration (SI-with-radians, file lengths).
+    joints : list of Joint
+        The S, U and C pairs, each as its one-freedom components in ``pairs``
+        (:mod:`kinacc.model.composition`).
 
     Raises
     ------
@@ -78,13 +84,14 @@ def pairs_linkage(pairs_node: Located, links_node, fixed_node, units, root: Loca
     if not items:
         raise pairs_node.error("the linkage has no pairs")
     links = list(declared) if declared is not None else [fixed]
-    pairs, reference, names = [], {}, {}
+    pairs, reference, names, joints = [], {}, {}, []
     for index, item in enumerate(items):
-        entries = item.mapping(required=("type", "joins", "axis"), optional=_PAIR_KEYS)
-        kind = PAIR_TYPES.get(entries["type"].text())
+        entries = item.mapping(required=("type", "joins"), optional=_PAIR_KEYS)
+        kind = PAIR_TYPES.get(entries["type"].text()) or JOINT_TYPES.get(entries["type"].text())
         if kind is None:
             raise entries["type"].error(f"unknown pair type '{entries['type'].scalar()}'"
-                                        f"{suggest(entries['type'].scalar(), ('R', 'P', 'H'))}")
+                                        f"{suggest(entries['type'].scalar(), ('R', 'P', 'H', 'S', 'U', 'C'))}"
+                                        "; the types are R, P, H (one freedom), C, U and S")
         joined = entries["joins"].sequence()
         if len(joined) != 2:
             raise entries["joins"].error("'joins' lists the two links the pair joins: "
@@ -105,6 +112,20 @@ def pairs_linkage(pairs_node: Located, links_node, fixed_node, units, root: Loca
             raise where.error(f"pair name '{name}' is used twice (also pair {names[name] + 1}); "
                               "give each pair its own 'name'")
         names[name] = index
+        if kind in ("S", "U", "C"):
+            joint = _joint(kind, name, parent, child, entries, item, units, len(pairs))
+            components, virtual = joint
+            for pair in components[0]:
+                reference[len(pairs)] = 0.0
+                pairs.append(pair)
+            links.extend(virtual)
+            joints.append(components[1])
+            continue
+        if "axis" not in entries:
+            raise item.error(f"a type {kind} pair needs 'axis': the direction of its axis")
+        if "axes" in entries:
+            raise entries["axes"].error(f"'axes' belongs to a universal (U) pair; a type {kind} "
+                                        "pair has one 'axis'")
         axis = _axis(entries["axis"], units, quantity)
         if "point" in entries:
             point = np.array([quantity(c, "length", units) for c in entries["point"].sequence(3)])
@@ -126,13 +147,64 @@ def pairs_linkage(pairs_node: Located, links_node, fixed_node, units, root: Loca
         before = frame @ screw_motion_z(kind, -q0, pitch)
         pairs.append(Pair(name=name, kind=kind, parent=parent, child=child, before=before,
                           after=invert(frame), pitch=pitch))
-        reference[index] = q0
-    for what, listed in (("pair name", [p.name for p in pairs]), ("link", links)):
+        reference[len(pairs) - 1] = q0
+    for what, listed in (("pair name", list(names)), ("link", links)):
         alike = first_look_alike(listed)
         if alike is not None:
             raise pairs_node.error(look_alike_message(what, listed[alike[0]], listed[alike[1]]))
     _check_connected(links, pairs, fixed, pairs_node)
-    return pairs, links, fixed, reference
+    return pairs, links, fixed, reference, joints
+
+
+def _joint(kind, name, parent, child, entries, item, units, first: int):
+    """The components of an S, U or C pair (:mod:`kinacc.model.composition`) and its Joint.
+
+    Returns
+    -------
+    ((components, joint), virtual links)
+    """
+    from ..model import composition
+    from ..model.linkage import Joint
+
+    for key, allowed in (("pitch", ()), ("position", ()), ("axes", ("U",)), ("axis", ("C",))):
+        if key in entries and kind not in allowed:
+            what = {"pitch": "only a helical (H) pair has a pitch",
+                    "position": f"a type {kind} pair is drawn at its reference position; "
+                                "remove 'position'",
+                    "axes": "'axes' (two axes) belongs to a universal (U) pair",
+                    "axis": "one 'axis' belongs to R, P, H and C pairs"}[key]
+            hint = {"S": "; an S pair is given by its centre, 'point'",
+                    "U": "; a U pair is given by 'point' and 'axes: [[parent axis], [child axis]]'",
+                    "C": ""}[kind] if key in ("axes", "axis") else ""
+            raise entries[key].error(what + hint)
+    if "point" not in entries:
+        need = {"S": "its centre", "U": "the point where its two axes meet",
+                "C": "a point on its axis"}[kind]
+        raise item.error(f"a type {kind} pair needs 'point': {need}")
+    point = np.array([quantity(c, "length", units) for c in entries["point"].sequence(3)])
+    if kind == "S":
+        pairs, virtual = composition.spherical(name, parent, child, point)
+    elif kind == "U":
+        if "axes" not in entries:
+            raise item.error("a universal (U) pair needs 'axes: [[parent axis], [child axis]]': "
+                             "the axis fixed in each link, meeting at 'point'")
+        given = entries["axes"].sequence(2)
+        first_axis, second_axis = (_axis(a, units, quantity) for a in given)
+        if np.linalg.norm(np.cross(first_axis, second_axis)) < 1e-6:
+            raise entries["axes"].error("the two axes of a universal pair are parallel; a "
+                                        "Hooke's joint has two crossing axes (e.g. [[1, 0, 0], "
+                                        "[0, 1, 0]])")
+        pairs, virtual = composition.universal(name, parent, child, point, first_axis,
+                                               second_axis, axis_frame)
+    else:
+        if "axis" not in entries:
+            raise item.error("a cylindrical (C) pair needs 'axis': the direction of its axis")
+        pairs, virtual = composition.cylindrical(name, parent, child, point,
+                                                 _axis(entries["axis"], units, quantity),
+                                                 axis_frame)
+    joint = Joint(name=name, kind=kind, parent=parent, child=child,
+                  components=tuple(range(first, first + len(pairs))), centre=point)
+    return (pairs, joint), virtual
 
 
 def _check_connected(links, pairs, fixed, where: Located) -> None:

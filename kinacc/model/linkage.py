@@ -8,7 +8,11 @@ takes it as an argument beside per-sample arrays. Serial and closed linkages sha
   ``Z(q)`` is the pair motion about the local z axis (:func:`kinacc.geometry.transform.screw_motion_z`);
 * the link–pair graph is rooted at the fixed link; a spanning tree gives every link's pose,
   and each pair outside the tree (a chord) closes one independent loop (a cycle basis);
-* a serial arm has no loop and an end-effector frame, ``tool``, fixed on its last link.
+* a serial arm has no loop and an end-effector frame, ``tool``, fixed on its last link;
+* a pair of more than one freedom — spherical (S), universal (U), cylindrical (C) — is a
+  :class:`Joint`: a composition of one-freedom pairs through virtual links (a Hooke's cross,
+  the two gimbals of a ball joint), which the solver treats like any other pairs and the
+  report shows as one joint (:mod:`kinacc.derive.joints`).
 """
 
 from __future__ import annotations
@@ -73,6 +77,49 @@ class Pair:
         return self.kind == "R"
 
 
+#: The virtual links of a joint are named ``<joint>~1``, ``<joint>~2`` (``~`` is not allowed in
+#: the names a file gives, :mod:`kinacc.input.names`).
+VIRTUAL_MARK = "~"
+
+
+@frozen
+class Joint:
+    """A pair of several freedoms as a composition of one-freedom pairs (``components``).
+
+    * **S** (spherical): three R pairs about the axes z, y, x of a frame through the centre,
+      ``parent2child = P · Rz(a) Ry(b) Rx(c) · C⁻¹``, where ``P`` and ``C`` are the joint's
+      frame in the parent and in the child link (the *chart*). ``b = ±π/2`` is the chart's
+      singularity (gimbal lock), not the mechanism's: the solver re-charts before it
+      (:mod:`kinacc.solve.chart`).
+    * **U** (universal): an R pair about the parent's axis, then one about the child's axis,
+      both through the centre (never singular: the second axis keeps its angle to the first).
+    * **C** (cylindrical): an R pair and a P pair on one axis.
+
+    Attributes
+    ----------
+    name, kind : str
+        As the file gives them; ``kind`` is ``"S"``, ``"U"`` or ``"C"``.
+    parent, child : str
+        The links it joins.
+    components : tuple of int
+        Indices of its one-freedom pairs in :attr:`Linkage.pairs`, from parent to child.
+    centre : ndarray, shape (3,)
+        The centre (S, U) or a point on the axis (C), in the ground frame of the drawing.
+    """
+
+    name: str
+    kind: str
+    parent: str
+    child: str
+    components: tuple
+    centre: np.ndarray
+
+    @property
+    def is_vector(self) -> bool:
+        """True for S and U: reported by relative angular velocity and acceleration vectors."""
+        return self.kind in ("S", "U")
+
+
 @frozen
 class Step:
     """One pair crossed while walking the graph: ``sign`` +1 parent→child, −1 child→parent."""
@@ -124,6 +171,7 @@ class Linkage:
     reference: tuple | None = None
     limits: tuple | None = None
     motion_length: float = 0.0
+    joints: tuple = ()
 
     # --- the graph, derived once -------------------------------------------------------
     def __post_init__(self):
@@ -157,6 +205,41 @@ class Linkage:
     @property
     def is_closed(self) -> bool:
         return bool(self.loops)
+
+    @property
+    def real_links(self) -> tuple:
+        """The links the file names (without the virtual links of joints)."""
+        return tuple(link for link in self.links if VIRTUAL_MARK not in link)
+
+    @cached_property
+    def joint_of(self) -> dict:
+        """Component pair index → the :class:`Joint` it belongs to."""
+        return {i: joint for joint in self.joints for i in joint.components}
+
+    @cached_property
+    def rows(self) -> tuple:
+        """What the report lists, in file order: ``(name, kind, component indices, joint)``
+        per row — a one-freedom pair as itself (joint None), an S or U joint as one row, a C
+        joint as two, ``C.rotation`` (R) and ``C.slide`` (P)."""
+        out, seen = [], set()
+        for index, pair in enumerate(self.pairs):
+            joint = self.joint_of.get(index)
+            if joint is None:
+                out.append((pair.name, pair.kind, (index,), None))
+            elif joint.name not in seen:
+                seen.add(joint.name)
+                if joint.kind == "C":
+                    rotation, slide = joint.components
+                    out.append((f"{joint.name}.rotation", "R", (rotation,), joint))
+                    out.append((f"{joint.name}.slide", "P", (slide,), joint))
+                else:
+                    out.append((joint.name, joint.kind, joint.components, joint))
+        return tuple(out)
+
+    @property
+    def spherical(self) -> tuple:
+        """The S joints."""
+        return tuple(j for j in self.joints if j.kind == "S")
 
     @property
     def pair_names(self) -> tuple:

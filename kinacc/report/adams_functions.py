@@ -19,7 +19,9 @@ both z axes along the pair's axis (as Adams places the markers of a revolute joi
   ``WDTY(I, J, J)`` are the components of ``E``, and ``WDTM(I, J, J) = |α|``.
 
 A prismatic pair has no angular acceleration; its relative linear acceleration along the axis
-is ``ACCZ(I, J, J, J)``, the same argument order.
+is ``ACCZ(I, J, J, J)``, the same argument order. A spherical or universal joint (markers I
+and J at its centre) has a relative angular acceleration vector: ``WDTM(I, J, J) = |α_rel|``
+(derivative in J) against the default ``WDTM(I, J) = |α#|``.
 """
 
 from __future__ import annotations
@@ -67,7 +69,9 @@ def adams_expressions(linkage: Linkage) -> list:
     out = []
     for pair in linkage.pairs:
         i, j = marker_names(pair.name)
-        if pair.is_angular:
+        if pair.kind in ("S", "U"):
+            relative, default = f"WDTM({i}, {j}, {j})", f"WDTM({i}, {j})"
+        elif pair.is_angular:
             relative, default = f"WDTZ({i}, {j}, {j}, {j})", f"WDTM({i}, {j})"
         else:
             relative, default = f"ACCZ({i}, {j}, {j}, {j})", None

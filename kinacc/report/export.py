@@ -58,6 +58,8 @@ def _samples(result: Result, points=(), comparison=None, links=False):
     condition = result.condition.tolist()
     pairs = result.linkage.pairs
     names = [(pair.name, pair.kind) for pair in pairs]
+    motions_of = getattr(result, "motions", {})
+    vectors = [(j, motions_of[pair.name]) for j, pair in enumerate(pairs) if pair.name in motions_of]
     for k, t in enumerate(result.t.tolist()):
         joints = [{
             "name": name,
@@ -69,6 +71,8 @@ def _samples(result: Result, points=(), comparison=None, links=False):
             "adams_style": {"vector": adams[k][j], "magnitude": magnitude[k][j]},
             "difference": {"vector": difference[k][j], "magnitude": difference_magnitude[k][j]},
         } for j, (name, kind) in enumerate(names)]
+        for j, motion in vectors:
+            joints[j].update(_joint_vectors(motion, k, result))
         if comparison is not None:
             for j, joint in enumerate(joints):
                 joint["verdict"] = _verdict_entry(comparison, k, j, pairs[j])
@@ -88,6 +92,26 @@ def _samples(result: Result, points=(), comparison=None, links=False):
                                            "acceleration": m.origin.acceleration[k].tolist()}}
                                for m in states]
         yield sample
+
+
+def _joint_vectors(motion, k: int, result) -> dict:
+    """An S or U joint's vectors at sample k (:class:`kinacc.derive.joints.JointMotion`) and
+    its components' values (``docs/format.md``, spherical joints)."""
+    solved, joint = result.solved, motion.joint
+    return {"relative_angular_velocity": motion.omega[k].tolist(),
+            "relative_angular_acceleration": motion.alpha[k].tolist(),
+            "rotation": motion.rotation[k].tolist(),
+            "components": [{"name": solved.linkage.pairs[i].name,
+                            "position": float(solved.q[k, i]), "velocity": float(solved.qd[k, i]),
+                            "acceleration": float(solved.qdd[k, i]),
+                            "held": i in solved.problem.held}
+                           for i in joint.components]}
+
+
+def _idle(result) -> list:
+    """The idle freedoms of the analysis (:mod:`kinacc.solve.idle`), as JSON lists them."""
+    solved = getattr(result, "solved", result)
+    return [f.as_dict(solved.linkage) for f in solved.problem.idle]
 
 
 def _verdict_entry(comparison, k: int, j: int, pair) -> dict:
@@ -202,7 +226,7 @@ def _sample_blocks(result: Result, points=(), comparison=None, links=False):
     joint carries its ``verdict`` (:func:`_verdict_entry`). The link states of ``--links`` (a
     diagnostic, not a bulk format) are left to :func:`_samples` and ``json.dumps``.
     """
-    if links:
+    if links or hasattr(result, "solved"):   # (joints of several freedoms: their vectors)
         yield _dumped_samples(result, points, comparison, links)
         return
     motions = _point_motions(result, points)
@@ -377,6 +401,8 @@ def to_dict(result: Result, points=(), verdicts: bool = False, links=False) -> d
     document = {**_header(result.linkage),
                 "samples": list(_samples(result, points, comparison, links)),
                 "branch_switches": _switches(result)}
+    if _idle(result):
+        document["idle_freedoms"] = _idle(result)
     if verdicts:
         document["summary"] = _summary_dict(summary, result.linkage.pairs)
     return document
@@ -415,6 +441,8 @@ def write_json(results, file, points=(), verdicts: bool = False, links=False) ->
         file.write(pending[:-2])
     switches = _switches(first)
     file.write('\n], "branch_switches": ' + (_json_value(switches) if switches else "[]"))
+    if _idle(first):
+        file.write(', "idle_freedoms": ' + _json_value(_idle(first)))
     if running is not None:
         file.write(', "summary": ' + _json_value(_summary_dict(running.summary(), linkage.pairs)))
     file.write("}\n")

@@ -124,7 +124,9 @@ def _analyse(request: Request, linkage, motion, at=None):
         if progress is not None:
             progress.close()
     _warn_switches(result)
-    return result
+    from ..derive.joints import reported
+
+    return reported(result)
 
 
 def _options(request: Request, progress=None) -> dict:
@@ -147,6 +149,10 @@ def _pieces(request: Request, linkage, motion, at=None):
         if progress is not None:
             progress.close()
     _warn_switches(first)
+    if linkage.joints:     # one row per joint (kinacc.derive.joints)
+        from ..derive.joints import reported
+
+        return Pieces(map(reported, itertools.chain([first], pieces)), pieces.samples)
     return Pieces(itertools.chain([first], pieces), pieces.samples)
 
 
@@ -195,7 +201,17 @@ def _walk(request: Request, linkage, motion, summary=False, peaks=False, history
             kept.add(piece, comparison)
     return Walk(summary=running.summary() if running is not None else None,
                 peaks=running_peaks.peaks() if running_peaks is not None else None,
-                history=kept.result() if kept is not None else None, linkage=linkage)
+                history=kept.result() if kept is not None else None,
+                linkage=_shown(linkage))
+
+
+def _shown(linkage):
+    """The linkage as the report lists it (one row per joint, :mod:`kinacc.derive.joints`)."""
+    if not linkage.joints:
+        return linkage
+    from ..derive.joints import reported_linkage
+
+    return reported_linkage(linkage)
 
 
 def _watch_limits(request: Request, linkage, result):
@@ -305,8 +321,8 @@ def compare(request: Request) -> None:
         from .table import compare_tables, summary_table
 
         tables = (compare_tables(result, request.display) if at else
-                  summary_table(linkage, walk.summary, request.display, motion))
-        return tables + [Text("\n".join(lines(linkage)))]
+                  summary_table(walk.linkage, walk.summary, request.display, motion))
+        return tables + [Text("\n".join(lines(_shown(linkage))))]
 
     _emit(request, result, with_adams_functions)
 
@@ -354,7 +370,7 @@ def solve(request: Request) -> None:
         from .table import peaks_table, solve_tables
 
         if summary:
-            return peaks_table(linkage, walk.peaks, request.display, motion, bool(specs))
+            return peaks_table(walk.linkage, walk.peaks, request.display, motion, bool(specs))
         return solve_tables(result, request.display, motion, specs, request.links)
 
     _emit(request, result, tables, specs, request.links)

@@ -56,6 +56,9 @@ def input_lines(linkage, motion, result: Result | None = None, k: int | None = N
     that a deg file's ``10*t`` is seen to be 10 deg/s, not 10 rad/s."""
     if motion is None or not motion.inputs:
         return []
+    # a report's one-row-per-joint view (kinacc.derive.joints): the motion names the solved pairs
+    linkage = getattr(linkage, "solved", linkage)
+    result = getattr(result, "solved", result)
     u = linkage.length_unit
     parts = []
     for i in sorted(motion.inputs):
@@ -68,7 +71,14 @@ def input_lines(linkage, motion, result: Result | None = None, k: int | None = N
                 rate = 0.0      # the rounding of a derivative that is zero (45*sin(pi*t) at 0.5)
             text += f" (= {value:.6g}{unit}, {rate:.6g}{unit}/s)"
         parts.append(text)
-    return ["inputs: " + "; ".join(parts)]
+    lines = ["inputs: " + "; ".join(parts)]
+    if linkage.joints:
+        from ..solve.idle import describe, idle_freedoms
+
+        idle = describe(idle_freedoms(linkage)[1])
+        if idle:
+            lines.append(idle + " (held: it moves no other link)")
+    return lines
 
 
 def _note(*lines: str):
@@ -436,6 +446,9 @@ def branch_table(listing: dict):
                + ("" if listing["complete"] else "; the list may be incomplete") + "). "
                + "► marks the branch the file follows."
                + (f" {listing['note']}" if listing.get("note") else ""))
+    if listing.get("idle_freedoms"):
+        caption += (f" Idle: {', '.join(f['link'] + ' spin about ' + '–'.join(f['about']) for f in listing['idle_freedoms'])}"
+                    " (held; solutions that differ only by it are one).")
     title = f"{listing['linkage']} — solutions at t = {listing['t']:.6g} s (angles in rad)"
     table = Table(title=title, title_justify="left", caption=caption, caption_justify="left",
                   box=box.SIMPLE_HEAD, collapse_padding=True, pad_edge=False,

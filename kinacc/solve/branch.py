@@ -172,6 +172,8 @@ def select(problem: Problem, solutions: Solutions, branch: Branch) -> Solution:
             target[index], mask[index] = value, True
         def gap(s):
             q = np.where(mask, s.q, target)
+            if problem.linkage.joints and not mask.all():    # by the named pairs' values
+                return float(np.max(np.abs(q - target) / problem.column_weights()))
             return distance(problem, q, target)
         return min(items, key=gap)
     return items[0]

@@ -55,23 +55,40 @@ class Constraint:
 
 @frozen
 class Problem:
-    """What the solver solves: the linkage, its constraints, the unknown and driven pairs."""
+    """What the solver solves: the linkage, its constraints, the unknown and driven pairs.
+
+    ``idle`` lists the idle freedoms (:class:`kinacc.solve.idle.IdleFreedom`); the component
+    pair holding each (:attr:`held`) is driven like an input, at 0, but is not part of the
+    motion file's inputs.
+    """
 
     linkage: Linkage
     constraints: tuple
     unknown: tuple
     known: tuple
+    idle: tuple = ()
+
+    @property
+    def held(self) -> tuple:
+        """The component pairs held to fix the idle freedoms, in index order."""
+        return tuple(sorted(f.held for f in self.idle))
 
     @classmethod
-    def build(cls, linkage: Linkage, driven, with_pose: bool) -> "Problem":
+    def build(cls, linkage: Linkage, driven, with_pose: bool, idle=()) -> "Problem":
         """Constraints of ``linkage`` with pairs ``driven`` (indices) and, for inverse analysis,
-        the end-effector pose prescribed."""
+        the end-effector pose prescribed; the pairs holding the ``idle`` freedoms are driven
+        at 0."""
+        held = [f.held for f in idle]
         constraints = [Constraint("loop", _loop_start(linkage, loop), loop) for loop in linkage.loops]
         if with_pose:
             constraints.insert(0, Constraint("end_effector", linkage.fixed, linkage.end_effector_path))
-        driven = tuple(sorted(driven))
+        driven = tuple(sorted(set(driven) | set(held)))
         unknown = tuple(i for i in range(len(linkage.pairs)) if i not in driven)
-        return cls(linkage, tuple(constraints), unknown, driven)
+        return cls(linkage, tuple(constraints), unknown, driven, tuple(idle))
+
+    def with_linkage(self, linkage: Linkage) -> "Problem":
+        """The same equations on ``linkage`` (another chart of its joints, :mod:`kinacc.solve.chart`)."""
+        return Problem(linkage, self.constraints, self.unknown, self.known, self.idle)
 
     @property
     def n_rows(self) -> int:

@@ -73,6 +73,14 @@ def prescribe(problem: Problem, motion: Motion, t) -> Prescribed:
     if motion.pose is not None:
         pose, V[:, :6], A[:, :6] = motion.pose.evaluate(t)
     q, qd, qdd = motion.input_jets(t)
+    if problem.held:    # held components (kinacc.solve.idle): driven at 0, among the inputs
+        columns = [problem.known.index(i) for i in sorted(motion.inputs)]
+        jets = []
+        for given in (q, qd, qdd):
+            full = np.zeros((N, len(problem.known)))
+            full[:, columns] = given
+            jets.append(full)
+        q, qd, qdd = jets
     return Prescribed(t, pose, V, A, q, qd, qdd)
 
 

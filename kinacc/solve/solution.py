@@ -59,10 +59,41 @@ def wrap(problem: Problem, q) -> np.ndarray:
 
 
 def distance(problem: Problem, a, b) -> float:
-    """Largest weighted difference between two configurations, R angles modulo 2π."""
+    """Largest weighted difference between two configurations, R angles modulo 2π.
+
+    With joints of several freedoms (:mod:`kinacc.model.composition`) two sets of component
+    angles can be one configuration (an S joint's two Euler branches, an idle spin of π): the
+    configurations are compared by the poses of their links instead (:func:`pose_distance`)."""
+    if problem.linkage.joints:
+        return pose_distance(problem, a, b)
     weights = problem.column_weights()
     d = np.asarray(a, dtype=float) - np.asarray(b, dtype=float)
     for j, pair in enumerate(problem.linkage.pairs):
         if pair.is_periodic:
             d[..., j] = np.remainder(d[..., j] + math.pi, 2 * math.pi) - math.pi
     return float(np.max(np.abs(d / weights), initial=0.0))
+
+
+def pose_distance(problem: Problem, a, b) -> float:
+    """Largest difference between the poses of the file's links in configurations ``a`` and
+    ``b`` (n,): rotation angle (rad) and origin distance over the length scale; links whose
+    spin is idle (:mod:`kinacc.solve.idle`) by the positions of their joints' centres only."""
+    from .kinematics import link_poses
+
+    linkage = problem.linkage
+    poses = link_poses(linkage, np.stack([np.asarray(a, dtype=float), np.asarray(b, dtype=float)]))
+    idle = {f.link for f in problem.idle}
+    largest = 0.0
+    for link in linkage.real_links:
+        A, B = poses[link][0], poses[link][1]
+        if link in idle:
+            for joint in linkage.joints:
+                if link in (joint.parent, joint.child):
+                    c = np.append(joint.centre, 1.0)
+                    gap = np.linalg.norm((A @ c - B @ c)[:3]) / linkage.length_scale
+                    largest = max(largest, float(gap))
+            continue
+        cos = np.clip(0.5 * (np.trace(A[:3, :3].T @ B[:3, :3]) - 1.0), -1.0, 1.0)
+        gap = max(math.acos(cos), float(np.linalg.norm(A[:3, 3] - B[:3, 3])) / linkage.length_scale)
+        largest = max(largest, gap)
+    return largest
