@@ -39,10 +39,12 @@ INTERVALS = 120
 
 
 def newton_linkages():
+    """Shipped linkages followed by the batched Newton continuation in one chart (those with
+    S joints are followed in re-centred charts: tests/test_spatial_joints.py)."""
     out = []
     for path in SHIPPED:
         linkage, motion = kinacc.load(str(path))
-        if wrist.detect(problem_for(linkage, motion)) is None:
+        if wrist.detect(problem_for(linkage, motion)) is None and not linkage.spherical:
             out.append(path)
     return out
 

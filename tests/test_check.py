@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
+import kinacc
 import kinacc.analysis as analysis
 from kinacc.cli import main
 from kinacc.geometry.transform import rotation_about_axis
@@ -32,6 +33,8 @@ from tests.conftest import SCARA_HEAD, write
 SHIPPED = sorted(linkage_dir().glob("*.yaml"))
 NAMES = ["residual", "velocity", "acceleration", "link_angular_velocity", "adams_vector",
          "perpendicular", "axial", "fixed_link"]
+#: The checks of S and U joints whole (linkages with joints of several freedoms).
+JOINT_NAMES = ["joint_angular_velocity", "joint_angular_acceleration", "joint_adams_vector"]
 
 
 @pytest.mark.parametrize("path", SHIPPED, ids=[p.stem for p in SHIPPED])
@@ -40,7 +43,9 @@ def test_check_passes_on_every_shipped_linkage(path):
     assert result.exit_code == 0, result.output
     doc = json.loads(result.stdout)
     assert doc["passed"] is True
-    assert [c["name"] for c in doc["checks"]] == NAMES
+    linkage, _ = kinacc.load(str(path))
+    names = NAMES if not linkage.joints else NAMES[:5] + JOINT_NAMES + NAMES[5:]
+    assert [c["name"] for c in doc["checks"]] == names
     by_name = {c["name"]: c for c in doc["checks"]}
     # A pass must mean something: the finite-difference tolerances are tight enough to catch
     # a relative error of 1e-4 in the rates and 1e-2 in the Adams-style vectors (a missing

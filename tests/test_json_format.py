@@ -33,6 +33,8 @@ def reference_text(result, points=(), verdicts=False) -> str:
     head = json.dumps(export._header(result.linkage))[:-1] + ', "samples": ['
     lines = [json.dumps(sample) for sample in export._samples(result, points, comparison)]
     tail = '], "branch_switches": ' + json.dumps(export._switches(result))
+    if export._idle(result):
+        tail += ', "idle_freedoms": ' + json.dumps(export._idle(result))
     if verdicts:
         summary = export._summary_dict(verdict.summarise(comparison), result.linkage.pairs)
         tail += ', "summary": ' + json.dumps(summary)

@@ -57,13 +57,17 @@ def _axis_in(pair, link):
 
 
 def _incident(linkage, link):
-    return [j for j, pair in enumerate(linkage.pairs) if link in (pair.parent, pair.child)]
+    """The pairs on ``link`` that have an axis (not the components of S and U joints, whose
+    centre is a point, not a line)."""
+    vector = {i for joint in linkage.joints if joint.is_vector for i in joint.components}
+    return [j for j, pair in enumerate(linkage.pairs)
+            if link in (pair.parent, pair.child) and j not in vector]
 
 
 def link_dimensions(linkage) -> list:
     """Every two axes of every link, in link order (module docstring)."""
     out = []
-    for link in linkage.links:
+    for link in linkage.real_links:
         carried = _incident(linkage, link)
         for a, i in enumerate(carried):
             for j in carried[a + 1:]:

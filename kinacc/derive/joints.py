@@ -30,6 +30,7 @@ import numpy as np
 
 from ..analysis import Result, parent_paths
 from ..core.record import frozen
+from ..geometry.adams import composed_relative
 from ..model.linkage import Pair
 from ..solve.chart import joint_transform
 
@@ -62,14 +63,8 @@ class JointMotion:
 def joint_motion(result: Result, joint, omega_parent=None) -> JointMotion:
     """The vectors of the module docstring for ``joint`` (S or U) from the solved components."""
     comps = list(joint.components)
-    e = result.screws[:, comps, :3]                               # (N, k, 3)
-    rate_axes = result.qd[:, comps, None] * e
-    omega = rate_axes.sum(axis=1)
-    alpha = (result.qdd[:, comps, None] * e).sum(axis=1)
-    turned = np.zeros_like(omega)
-    for k in range(len(comps)):
-        alpha += np.cross(turned, rate_axes[:, k])
-        turned = turned + rate_axes[:, k]
+    omega, alpha = composed_relative(result.screws[:, comps, :3], result.qd[:, comps],
+                                     result.qdd[:, comps])
     if omega_parent is None:
         omega_parent = result.twists[joint.parent][:, :3]
     difference = np.cross(omega_parent, omega)
@@ -139,7 +134,9 @@ def reported_linkage(linkage):
         else:
             pairs.append(Pair(name=name, kind=kind, parent=joint.parent, child=joint.child,
                               before=np.eye(4), after=np.eye(4)))
-    shown = replace(linkage, pairs=tuple(pairs), links=linkage.real_links, joints=(),
+    used = {link for pair in pairs for link in (pair.parent, pair.child)}
+    links = tuple(link for link in linkage.links if link in used or link in linkage.real_links)
+    shown = replace(linkage, pairs=tuple(pairs), links=links, joints=(),
                     reference=None, motion_length=linkage.length_scale)
     object.__setattr__(shown, "solved", linkage)    # whose pair indices the motion uses
     return shown

@@ -51,7 +51,7 @@ def link_motions(result) -> list:
     -------
     motions : list of LinkMotion
     """
-    links = list(result.linkage.links)
+    links = list(result.linkage.real_links)
     specs = [PointSpec(f"O{link}", link, np.zeros(3)) for link in links]
     origins = point_motions(result, specs)
     return [LinkMotion(link, result.twists[link][:, :3], result.accelerations[link][:, :3], origin)

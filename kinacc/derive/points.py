@@ -28,7 +28,7 @@ from ..core.record import frozen
 from ..geometry.screw import point_acceleration, point_velocity
 from ..solve.kinematics import link_poses
 
-_ORIGIN = re.compile(r"^O(?P<link>[A-Za-z0-9_]+)(?:\+\[(?P<coords>[^\]]*)\])?$")
+_ORIGIN = re.compile(r"^O(?P<link>[^+\[\],=]+)(?:\+\[(?P<coords>[^\]]*)\])?$")
 
 
 @frozen
@@ -99,7 +99,7 @@ def parse_points(values, linkage) -> tuple:
     InputError
         An item that is not a point of this linkage, naming it and what is accepted.
     """
-    links = ", ".join(f"O{link}" for link in linkage.links)
+    links = ", ".join(f"O{link}" for link in linkage.real_links)
     accepted = f"points of this linkage: {links}" + (", TCP" if linkage.end_effector else "") + \
         "; a point fixed in link 3 at (x, y, z) of its frame is O3+[x,y,z]"
     specs = []
@@ -112,7 +112,7 @@ def parse_points(values, linkage) -> tuple:
                 specs.append(PointSpec(item, linkage.end_effector, np.array(linkage.tool[:3, 3])))
                 continue
             match = _ORIGIN.match(compact)
-            if not match or match.group("link") not in linkage.links:
+            if not match or match.group("link") not in linkage.real_links:
                 raise InputError(f"--points {item}: not a point of '{linkage.name}'; {accepted}")
             local = np.zeros(3)
             if match.group("coords") is not None:
@@ -144,7 +144,8 @@ def point_motions(result, specs) -> list:
     """
     if not specs:
         return []
-    poses = link_poses(result.linkage, result.q)
+    solved = getattr(result, "solved", result)   # a report's joint view: its solved result
+    poses = link_poses(solved.linkage, solved.q)
     out = []
     for spec in specs:
         pose = poses[spec.link]

@@ -45,3 +45,34 @@ def adams_style(alpha, omega, axis, omega_parent, rate_axis=None):
 def perpendicular_difference(alpha_sharp, alpha, axis):
     """``E = α# − α s``, the part of the Adams-style vector the relative one does not have."""
     return np.asarray(alpha_sharp) - np.asarray(alpha)[..., None] * np.asarray(axis)
+
+
+def composed_relative(axes, rates, accelerations):
+    """Relative angular velocity and acceleration of a joint composed of rotations
+    (:mod:`kinacc.model.composition`: an S or U joint), from its components.
+
+    Component k turns at ``ω_k`` about ``e_k`` (ground frame), ``e_1`` fixed in the parent and
+    ``e_k`` turning relative to it with the components before it, so
+
+        ω_rel = Σ_k ω_k e_k,     α_rel = d/dt|parent ω_rel = Σ_k α_k e_k + Σ_{i<k} ω_i e_i × ω_k e_k;
+
+    the Adams-style vector is then ``α# = α_rel + Ω_parent × ω_rel`` (:func:`adams_style`'s
+    formula with ``ω s`` replaced by ``ω_rel``).
+
+    Parameters
+    ----------
+    axes : array-like, shape (..., k, 3)
+    rates, accelerations : array-like, shape (..., k)
+
+    Returns
+    -------
+    omega_rel, alpha_rel : ndarray, shape (..., 3)
+    """
+    rate_axes = np.asarray(rates, dtype=float)[..., None] * np.asarray(axes, dtype=float)
+    omega = rate_axes.sum(axis=-2)
+    alpha = (np.asarray(accelerations, dtype=float)[..., None] * axes).sum(axis=-2)
+    turned = np.zeros_like(omega)
+    for k in range(rate_axes.shape[-2]):
+        alpha = alpha + cross(turned, rate_axes[..., k, :])
+        turned = turned + rate_axes[..., k, :]
+    return omega, alpha

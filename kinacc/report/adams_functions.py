@@ -85,9 +85,10 @@ def lines(linkage: Linkage) -> list:
     titles = ("relative α (d/dt in J)", "default |α#| (in ground)")
     relative = max([len(r.relative) for r in rows] + [len(titles[0])]) + 3
     default = max([len(r.default or "—") for r in rows] + [len(titles[1])]) + 3
+    pair = max([len(r.pair) for r in rows] + [4]) + 2
     out = ["In Adams — marker I on the child link, J on the parent, both z along the pair's axis:",
-           f"  {'pair':<6}{titles[0]:<{relative}}{titles[1]:<{default}}markers"]
+           f"  {'pair':<{pair}}{titles[0]:<{relative}}{titles[1]:<{default}}markers"]
     for r in rows:
-        out.append(f"  {r.pair:<6}{r.relative:<{relative}}{r.default or '—':<{default}}"
+        out.append(f"  {r.pair:<{pair}}{r.relative:<{relative}}{r.default or '—':<{default}}"
                    f"I on link {r.child}, J on link {r.parent}")
     return out

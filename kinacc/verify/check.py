@@ -207,8 +207,11 @@ def verify(linkage: Linkage, motion: Motion, intervals: int | None = None,
     picks = index.reshape(shape)
     noise = accuracy(grid.residual, stencil, problem)
     checks = [grid.residual_check(stencil, tol)]
-    checks += rate_checks(stencil, picks, steps, noise, problem.column_weights())
-    checks += rotation_checks(stencil, picks, steps, noise)
+    skip = _recharted(problem)
+    checks += rate_checks(stencil, picks, steps, noise, problem.column_weights(), skip)
+    checks += rotation_checks(stencil, picks, steps, noise, skip)
+    if stencil.linkage.joints:
+        checks += joint_checks(stencil, picks, steps, noise)
     checks += grid.identity_checks()
     return Verification(linkage.name, tuple(checks), steps)
 
@@ -462,7 +465,19 @@ def _residual(r: float, t: float, tol: Tolerances) -> Check:
                  "lengths / the linkage's length scale)", r, RESIDUAL_FACTOR * tol.position, t=t)
 
 
-def rate_checks(stencil: Result, picks, steps: Steps, noise: dict, weights) -> list:
+def _recharted(problem) -> set:
+    """The component pairs whose rates are solved in charts re-centred at each instant
+    (:func:`kinacc.solve.chart.local_screws`: the S joints not holding an idle freedom): their
+    rates are not derivatives of the stored angles, so they are checked as joints
+    (:func:`joint_checks`), and their virtual links are left out of the link checks."""
+    if not problem.linkage.joints:
+        return set()
+    from ..solve.chart import movable
+
+    return {i for joint in movable(problem.linkage, problem.held) for i in joint.components}
+
+
+def rate_checks(stencil: Result, picks, steps: Steps, noise: dict, weights, skip=()) -> list:
     """Pair rates against differences of positions; accelerations against differences of rates.
 
     Parameters
@@ -475,18 +490,20 @@ def rate_checks(stencil: Result, picks, steps: Steps, noise: dict, weights) -> l
         Column weights (prismatic variables in length scales).
     """
     linkage = stencil.linkage
-    names = linkage.pair_names
+    keep = [j for j in range(len(linkage.pairs)) if j not in skip]
+    names = [linkage.pair_names[j] for j in keep]
     h = steps.h
     t = stencil.t[picks[:, 2]]
-    q = stencil.q[picks] / weights
-    angular = np.array([p.is_angular for p in linkage.pairs])
+    weights = np.asarray(weights)[keep]
+    q = stencil.q[:, keep][picks] / weights
+    angular = np.array([linkage.pairs[j].is_angular for j in keep])
     # R angles are defined modulo 2π: difference them against the centre, wrapped (H angles
     # are not periodic: a turn also slides the pair)
-    periodic = np.array([p.is_periodic for p in linkage.pairs])
+    periodic = np.array([linkage.pairs[j].is_periodic for j in keep], dtype=bool)
     dq = q - q[:, 2:3]
     dq[..., periodic] = np.remainder(dq[..., periodic] + np.pi, 2 * np.pi) - np.pi
-    qd = stencil.qd[picks] / weights
-    qdd = stencil.qdd[picks] / weights
+    qd = stencil.qd[:, keep][picks] / weights
+    qdd = stencil.qdd[:, keep][picks] / weights
     S_v = float(np.max(np.abs(qd[:, 2]), initial=0.0))
     S_a = float(np.max(np.abs(qdd[:, 2]), initial=0.0))
     per = " (P pairs in length scales)" if not angular.all() else ""
@@ -504,18 +521,21 @@ def rate_checks(stencil: Result, picks, steps: Steps, noise: dict, weights) -> l
     ]
 
 
-def rotation_checks(stencil: Result, picks, steps: Steps, noise: dict) -> list:
+def rotation_checks(stencil: Result, picks, steps: Steps, noise: dict, skip=()) -> list:
     """Absolute angular velocities and Adams-style vectors from rotation matrices alone.
 
     ``Ω = vee(Ṙ Rᵀ)`` and ``α^abs = vee(skew(R̈ Rᵀ))`` (module docstring), with ``R`` from
     :func:`kinacc.solve.kinematics.link_poses` at the stencil instants; ``α#_ik = α_k^abs − α_i^abs``.
+    The component pairs ``skip`` (re-charted S joints) and their virtual links are left out:
+    :func:`joint_checks` checks those joints whole.
     """
     linkage = stencil.linkage
     h = steps.h
     centre = picks[:, 2]
     t = stencil.t[centre]
     poses = link_poses(linkage, stencil.q)
-    links = [link for link in linkage.links if link != linkage.fixed]
+    hidden = {linkage.pairs[j].child for j in skip} - set(linkage.real_links)
+    links = [link for link in linkage.links if link != linkage.fixed and link not in hidden]
     R = np.stack([poses[link][:, :3, :3][picks] for link in links], axis=2)  # (M, 5, L, 3, 3)
     Rt = np.swapaxes(R[:, 2], -1, -2)
     omega_fd = _vee(first_derivative(R, h) @ Rt)
@@ -527,7 +547,9 @@ def rotation_checks(stencil: Result, picks, steps: Steps, noise: dict) -> list:
                                    [f"link {link}" for link in links])
     absolute = {link: alpha_fd[:, i] for i, link in enumerate(links)}
     absolute[linkage.fixed] = np.zeros((len(centre), 3))
-    angular = [j for j, p in enumerate(linkage.pairs) if p.is_angular]
+    for link in hidden:
+        absolute[link] = np.full((len(centre), 3), np.nan)
+    angular = [j for j, p in enumerate(linkage.pairs) if p.is_angular and j not in skip]
     sharp_fd = np.stack([absolute[linkage.pairs[j].child] - absolute[linkage.pairs[j].parent]
                          for j in angular], axis=1) if angular else np.zeros((len(centre), 0, 3))
     sharp = stencil.adams[centre][:, angular]
@@ -543,6 +565,63 @@ def rotation_checks(stencil: Result, picks, steps: Steps, noise: dict) -> list:
               s_err, tol_s, t=t_s, where=where_s,
               relative_to=_basis("|α#|", S_s, scale_s, "rad/s²")),
     ]
+
+
+def joint_checks(stencil: Result, picks, steps: Steps, noise: dict) -> list:
+    """S and U joints whole (:mod:`kinacc.derive.joints`), from the solved link orientations.
+
+    With ``R_rel = R_parentᵀ R_child`` (in the parent's frame) at the stencil instants:
+    ``ω_rel = R_parent vee(Ṙ_rel R_relᵀ)``, ``α_rel = R_parent vee(skew(R̈_rel R_relᵀ))`` (the
+    derivative in the parent) and ``α# = α_child^abs − α_parent^abs`` (in the ground), against
+    the joint's vectors composed from its components
+    (:func:`kinacc.geometry.adams.composed_relative`, ``α# = α_rel + Ω_parent × ω_rel``).
+    """
+    from ..geometry.adams import composed_relative
+
+    linkage = stencil.linkage
+    joints = [j for j in linkage.joints if j.is_vector]
+    if not joints:
+        return []
+    h = steps.h
+    centre = picks[:, 2]
+    t = stencil.t[centre]
+    poses = link_poses(linkage, stencil.q)
+    names = [j.name for j in joints]
+    omega_err, alpha_err, sharp_err, S = [], [], [], [0.0, 0.0, 0.0]
+    for joint in joints:
+        P = poses[joint.parent][:, :3, :3][picks]                    # (M, 5, 3, 3)
+        C = poses[joint.child][:, :3, :3][picks]
+        R = np.swapaxes(P, -1, -2) @ C
+        Rt = np.swapaxes(R[:, 2], -1, -2)
+        P0 = P[:, 2]
+        omega_fd = np.einsum("mij,mj->mi", P0, _vee(first_derivative(R, h) @ Rt))
+        alpha_fd = np.einsum("mij,mj->mi", P0, _vee(second_derivative(R, h) @ Rt))
+        absolute_c = _vee(second_derivative(C, h) @ np.swapaxes(C[:, 2], -1, -2))
+        absolute_p = _vee(second_derivative(P, h) @ np.swapaxes(P0, -1, -2))
+        comps = list(joint.components)
+        omega, alpha = composed_relative(stencil.screws[centre][:, comps, :3],
+                                         stencil.qd[centre][:, comps], stencil.qdd[centre][:, comps])
+        sharp = alpha + np.cross(stencil.twists[joint.parent][centre, :3], omega)
+        for k, (value, fd) in enumerate(((omega, omega_fd), (alpha, alpha_fd),
+                                         (sharp, absolute_c - absolute_p))):
+            S[k] = max(S[k], float(np.max(np.linalg.norm(value, axis=-1), initial=0.0)))
+            (omega_err, alpha_err, sharp_err)[k].append(np.linalg.norm(fd - value, axis=-1))
+    scale_w, tol_w = fd_bounds(steps, 1, 2 * noise["R"], S[0])
+    scale_a, tol_a = fd_bounds(steps, 2, 2 * noise["R"], S[1])
+    scale_s, tol_s = fd_bounds(steps, 2, 2 * noise["R"], S[2])
+    checks = []
+    for name, title, errors, scale, tolerance, what, unit in (
+            ("joint_angular_velocity", "S and U joints: ω_rel vs R_parent vee(Ṙ_rel R_relᵀ)",
+             omega_err, scale_w, tol_w, "|ω_rel|", "rad/s"),
+            ("joint_angular_acceleration", "S and U joints: α_rel (d/dt in the parent) vs "
+             "R_parent vee(skew(R̈_rel R_relᵀ))", alpha_err, scale_a, tol_a, "|α_rel|", "rad/s²"),
+            ("joint_adams_vector", "S and U joints: α# = α_rel + Ω_parent × ω_rel vs "
+             "α_child − α_parent", sharp_err, scale_s, tol_s, "|α#|", "rad/s²")):
+        error, at, where = _largest(np.stack(errors, axis=1), scale, t, names)
+        largest = S[("|ω_rel|", "|α_rel|", "|α#|").index(what)]
+        checks.append(Check(name, title, error, tolerance, t=at, where=where,
+                            relative_to=_basis(what, largest, scale, unit)))
+    return checks
 
 
 def _vee(M):
