@@ -319,3 +319,22 @@ motion:
     code, out, err = run_cli(["solve", path])
     assert code == 2, err
     assert message in err and "bad.yaml:6" in err and len(err.strip().splitlines()) == 1
+
+
+def test_continuous_euler_reconstructs_the_rotations_and_stays_continuous():
+    """Along a seeded smooth path of rotations that passes near the chart's lock (b → π/2),
+    the angles give back every rotation to 1e-12 and move by less than the largest step
+    of the path times the chart's amplification there (no branch or 2π jumps)."""
+    from kinacc.geometry.transform import ELEMENTARY_ROTATION
+    from kinacc.model.composition import continuous_euler
+
+    rz, ry, rx = (ELEMENTARY_ROTATION[k] for k in "zyx")
+    t = np.linspace(0, 1, 2001)
+    a, b, c = 3 * np.sin(2 * t), 1.4 * np.sin(3 * t) + 0.3 * t, 2 * t - 1
+    M = rz(a) @ ry(b) @ rx(c)
+    angles = continuous_euler(M, np.array([a[0], b[0], c[0]]))
+    back = rz(angles[:, 0]) @ ry(angles[:, 1]) @ rx(angles[:, 2])
+    assert np.max(np.abs(back - M)) < 1e-12
+    assert np.max(np.abs(np.diff(angles, axis=0))) < 0.05
+    # the path's own angles are a continuous solution: it is the one found
+    assert np.max(np.abs(angles - np.stack([a, b, c], axis=-1))) < 1e-9

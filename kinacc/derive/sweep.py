@@ -119,10 +119,13 @@ def run_variant(study: Study, values: dict) -> dict:
     except np.linalg.LinAlgError as error:
         row.update(status="cannot assemble", t=None, message=f"numerical failure ({error})")
         return row
+    from .joints import reported
+
+    result = reported(result)          # one row per joint (S, U, C: kinacc.derive.joints)
     t = result.t
     difference = result.adams_magnitude - np.abs(result.qdd)
     pairs = []
-    for j, pair in enumerate(linkage.pairs):
+    for j, pair in enumerate(result.linkage.pairs):
         entry = {"name": pair.name}
         entry["peak_acceleration"], entry["peak_acceleration_t"] = _peak(result.qdd[:, j], t)
         if pair.is_angular:

@@ -99,21 +99,30 @@ def euler_zyx(M) -> tuple:
     return a, b, c
 
 
-def nearest_euler(M, previous) -> np.ndarray:
-    """The angles ``(a, b, c)`` of ``M`` (3, 3) nearest to ``previous`` (3,): of the two
-    branches of :func:`euler_zyx`, each angle shifted by the multiple of 2π nearest to the
-    previous value, the one with the smaller largest difference (so that a followed joint's
-    angles stay continuous)."""
-    a, b, c = (float(x) for x in euler_zyx(M))
+def continuous_euler(M, previous) -> np.ndarray:
+    """Angles ``(a, b, c)`` of rotations ``M`` (N, 3, 3) along a path, continuous from
+    ``previous`` (3,): each sample takes, of the two branches of :func:`euler_zyx`, the one
+    nearer to the sample before (judged on principal values, modulo 2π), and the angles are
+    then unwrapped by multiples of 2π. Vectorised: the branch changes are the samples where
+    the other branch is the nearer one, and their running parity picks each sample's branch.
+
+    Returns
+    -------
+    angles : ndarray, shape (N, 3)
+    """
+    a, b, c = euler_zyx(M)
+    principal = np.stack([a, b, c], axis=-1)
+    other = np.stack([a + math.pi, math.pi - b, c + math.pi], axis=-1)
     previous = np.asarray(previous, dtype=float)
-    best, gap = None, math.inf
-    for candidate in ((a, b, c), (a + math.pi, math.pi - b, c + math.pi)):
-        x = np.array(candidate)
-        x += 2 * math.pi * np.round((previous - x) / (2 * math.pi))
-        d = float(np.max(np.abs(x - previous)))
-        if d < gap:
-            best, gap = x, d
-    return best
+
+    def gap(x, y):
+        return np.max(np.abs(np.remainder(x - y + math.pi, 2 * math.pi) - math.pi), axis=-1)
+
+    start = bool(gap(other[0], previous) < gap(principal[0], previous))
+    flips = gap(other[1:], principal[:-1]) < gap(principal[1:], principal[:-1])
+    parity = np.concatenate([[start], start ^ (np.cumsum(flips) % 2 == 1)])
+    angles = np.where(parity[:, None], other, principal)
+    return np.unwrap(np.concatenate([previous[None, :], angles]), axis=0)[1:]
 
 
 def universal(name: str, parent: str, child: str, centre, parent_axis, child_axis,

@@ -90,7 +90,10 @@ def prepare(request: SweepRequest):
         text = handle.read()
     study = Study(file=path, text=text, intervals=request.intervals, velocity=velocity,
                   points=points)
-    return linkage, study, [{**given, **row} for row in rows], [v.name for v in varies]
+    from ..derive.joints import reported_linkage
+
+    return (reported_linkage(linkage), study, [{**given, **row} for row in rows],
+            [v.name for v in varies])
 
 
 def sweep(request: SweepRequest) -> None:

@@ -75,8 +75,7 @@ def to_chart(source: Linkage, target: Linkage, Q, previous, joints) -> np.ndarra
     """Configurations ``Q`` (N, n) solved in ``source``'s charts, in ``target``'s.
 
     Each joint's angles in ``target`` are those of the same ``parent2child``, on the branch of
-    :func:`kinacc.model.composition.nearest_euler` continuous with the sample before (the first
-    from ``previous``, (n,)): ``P_t⁻¹ · T · C_t``.
+    :func:`kinacc.model.composition.continuous_euler`, continuous from ``previous`` (n,): ``P_t⁻¹ · T · C_t``.
     """
     Q = np.array(Q, dtype=float)
     last = np.array(previous, dtype=float)
@@ -84,10 +83,7 @@ def to_chart(source: Linkage, target: Linkage, Q, previous, joints) -> np.ndarra
         P, C = composition.chart_frames(target.pairs, joint.components)
         M = invert(P)[:3, :3] @ joint_transform(source, joint, Q)[:, :3, :3] @ C[:3, :3]
         columns = list(joint.components)
-        angles = last[columns]
-        for k in range(len(Q)):
-            angles = composition.nearest_euler(M[k], angles)
-            Q[k, columns] = angles
+        Q[:, columns] = composition.continuous_euler(M, last[columns])
     return Q
 
 
