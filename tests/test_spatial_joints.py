@@ -18,14 +18,13 @@ import math
 
 import numpy as np
 import pytest
+from click.testing import CliRunner
 
 import kinacc
 from kinacc.analysis import analyse, parent_paths
+from kinacc.cli import main
 from kinacc.derive.joints import joint_motion, reported
 from kinacc.solve.kinematics import link_poses
-from click.testing import CliRunner
-
-from kinacc.cli import main
 from tests.conftest import write
 
 
@@ -89,7 +88,8 @@ def test_rssr_idle_spin_is_reported_and_held_not_asked_for():
     code, out, err = run_cli(["solve", "rssr", "--at", "0.25"])
     assert code == 0, err
     assert "1 idle freedom: coupler's spin about A–B" in out
-    code, out, err = run_cli(["solve", "rssr", "--at", "0.25", "--format", "json"])
+    code, out, _ = run_cli(["solve", "rssr", "--at", "0.25", "--format", "json"])
+    assert code == 0
     document = json.loads(out)
     assert document["idle_freedoms"] == [{"link": "coupler", "about": ["A", "B"], "held": "B~z"}]
     joints = {j["name"]: j for j in document["samples"][0]["joints"]}

@@ -613,10 +613,10 @@ def joint_checks(stencil: Result, picks, steps: Steps, noise: dict) -> list:
     for name, title, errors, scale, tolerance, what, unit in (
             ("joint_angular_velocity", "S and U joints: ω_rel vs R_parent vee(Ṙ_rel R_relᵀ)",
              omega_err, scale_w, tol_w, "|ω_rel|", "rad/s"),
-            ("joint_angular_acceleration", "S and U joints: α_rel (d/dt in the parent) vs "
-             "R_parent vee(skew(R̈_rel R_relᵀ))", alpha_err, scale_a, tol_a, "|α_rel|", "rad/s²"),
-            ("joint_adams_vector", "S and U joints: α# = α_rel + Ω_parent × ω_rel vs "
-             "α_child − α_parent", sharp_err, scale_s, tol_s, "|α#|", "rad/s²")):
+            ("joint_angular_acceleration", ("S and U joints: α_rel (d/dt in the parent) vs "
+                                            "R_parent vee(skew(R̈_rel R_relᵀ))"), alpha_err, scale_a, tol_a, "|α_rel|", "rad/s²"),
+            ("joint_adams_vector", ("S and U joints: α# = α_rel + Ω_parent × ω_rel vs "
+                                    "α_child − α_parent"), sharp_err, scale_s, tol_s, "|α#|", "rad/s²")):
         error, at, where = _largest(np.stack(errors, axis=1), scale, t, names)
         largest = S[("|ω_rel|", "|α_rel|", "|α#|").index(what)]
         checks.append(Check(name, title, error, tolerance, t=at, where=where,
