@@ -316,7 +316,7 @@ motion:
   time: {{start: 0, stop: 1, intervals: 10}}
   inputs: {{hinge: 10*t}}
 """)
-    code, out, err = run_cli(["solve", path])
+    code, _, err = run_cli(["solve", path])
     assert code == 2, err
     assert message in err and "bad.yaml:6" in err and len(err.strip().splitlines()) == 1
 
