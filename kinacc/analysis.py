@@ -212,7 +212,7 @@ def checked_start(problem: Problem, motion: Motion, branch: Branch, prescribed_s
     """:func:`start_configuration`, then the mobility check there (:mod:`kinacc.solve.mobility`);
     a start that cannot be assembled is explained (wrong inputs → InputError, else the instant
     and the input values)."""
-    from .solve.mobility import check_count, check_mobility, unassembled
+    from .solve.mobility import check_count, unassembled
 
     guess = np.zeros(len(problem.linkage.pairs))
     for index, value in branch.near.items():
@@ -222,8 +222,33 @@ def checked_start(problem: Problem, motion: Motion, branch: Branch, prescribed_s
         q0 = start_configuration(problem, branch, prescribed_start, tol)
     except AnalysisError as error:
         unassembled(problem, prescribed_start, guess, error, motion, tol)
-    check_mobility(problem, q0, prescribed_start, motion, guess, tol)
-    return q0
+    return checked_at(problem, q0, prescribed_start, motion, guess, tol)
+
+
+def checked_at(problem: Problem, q0, prescribed, motion=None, guess=None, tol=DEFAULT):
+    """The mobility check at an assembled configuration ``q0``
+    (:func:`kinacc.solve.mobility.check_mobility`); with S joints, in their charts centred
+    there (after a Newton polish in them), so that a start at a chart's gimbal lock is not
+    taken for a singular configuration. Returns ``q0`` (polished)."""
+    from .solve.chart import centred, movable, to_chart
+    from .solve.mobility import check_mobility
+
+    here, q_local = centred(problem, q0)
+    if here is problem:
+        check_mobility(problem, q0, prescribed, motion, guess, tol)
+        return q0
+    polished = newton_polish(here, q_local, prescribed, tol)
+    check_mobility(here, polished, prescribed, motion, guess, tol)
+    joints = movable(problem.linkage, problem.held)
+    return to_chart(here.linkage, problem.linkage, polished[None, :], q0, joints)[0]
+
+
+def newton_polish(problem: Problem, q, prescribed, tol=DEFAULT):
+    """``q`` after Newton (:func:`kinacc.solve.position.newton`) from it, if that converges."""
+    from .solve.position import newton
+
+    result = newton(problem, q, prescribed, tol)
+    return result.q if result.converged else np.asarray(q, dtype=float)
 
 
 def analyse(linkage: Linkage, motion: Motion, at=None, intervals: int | None = None,
@@ -279,7 +304,7 @@ def branches(linkage: Linkage, motion: Motion, at=None) -> dict:
         raise InputError(f"--at {t:g} is outside the motion's time range "
                          f"[{motion.grid.start:g}, {motion.grid.stop:g}] s")
     from .solve.branch import enumerate_solutions, selected_index
-    from .solve.mobility import check_count, check_mobility, unassembled
+    from .solve.mobility import check_count, unassembled
 
     problem = problem_for(linkage, motion)
     here = prescribe(problem, motion, [t])
@@ -291,7 +316,7 @@ def branches(linkage: Linkage, motion: Motion, at=None) -> dict:
     if not solutions.items and linkage.is_closed:
         unassembled(problem, here, guess, AnalysisError("no solution", t=t), motion)
     if solutions.items:
-        check_mobility(problem, solutions.items[0].q, here, motion, guess)
+        checked_at(problem, solutions.items[0].q, here, motion, guess)
     selected, note = None, None
     try:
         followed = analyse(linkage, motion, at=[t])
@@ -597,7 +622,8 @@ def rates(problem: Problem, motion: Motion, t, Q, tol: Tolerances = DEFAULT) -> 
     qdd = np.zeros_like(Q)
     qdd[:, known] = prescribed.qdd
     rhs = prescribed.A - problem.lie_screws(screws, qd) - driven_terms(prescribed.qdd)
-    acceleration = system.solve(rhs, what="acceleration", times=t)
+    rate = np.max(np.abs(qd) / problem.column_weights(), axis=-1, initial=0.0)   # Ω, rad/s
+    acceleration = system.solve(rhs, what="acceleration", times=t, floor=rate ** 2)
     qdd[:, unknown] = acceleration.x
 
     angular = screws[..., :3]

@@ -338,3 +338,21 @@ def test_continuous_euler_reconstructs_the_rotations_and_stays_continuous():
     assert np.max(np.abs(np.diff(angles, axis=0))) < 0.05
     # the path's own angles are a continuous solution: it is the one found
     assert np.max(np.abs(angles - np.stack([a, b, c], axis=-1))) < 1e-9
+
+
+def test_a_motion_that_starts_at_the_charts_gimbal_lock(tmp_path):
+    """The start (θ = 90°) is the file chart's lock: the mobility check, the branch listing's
+    condition number and the rates are judged in charts centred there — cond(J) ≈ 1, not a
+    'singular configuration'. All accelerations are zero here: the consistency of the
+    acceleration equations is judged against Ω², not against rounding."""
+    path = write(tmp_path, BALL_THROUGH_LOCK.replace("180*t**2", "90 + 90*t"), "ball90.yaml")
+    code, out, err = run_cli(["solve", path, "--at", "0.5", "--format", "json"])
+    assert code == 0, err
+    (ball,) = [j for j in json.loads(out)["samples"][0]["joints"] if j["name"] == "ball"]
+    assert ball["relative_angular_velocity"] == pytest.approx([0.0, -math.pi / 2, 0.0], abs=1e-12)
+    code, out, err = run_cli(["branches", path, "--format", "json"])
+    assert code == 0, err
+    (solution,) = json.loads(out)["solutions"]
+    assert solution["condition_number"] < 10
+    code, out, err = run_cli(["check", path])
+    assert code == 0, out + err

@@ -74,7 +74,9 @@ def _search(problem: Problem, prescribed: Prescribed, tol: Tolerances,
     found = []
     if converged.size:
         q = Q[converged]
-        condition = problem.conditions(pair_screws(linkage, pair_axes(linkage, q)))
+        from .chart import chart_screws    # S joints: judged in charts centred at each solution
+
+        condition = problem.conditions(chart_screws(problem, q, pair_screws(linkage, pair_axes(linkage, q))))
         for row, c in zip(wrap(problem, q), condition):
             if not c <= tol.condition:
                 continue

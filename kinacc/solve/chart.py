@@ -103,3 +103,26 @@ def local_screws(linkage: Linkage, poses, screws, joints) -> np.ndarray:
             screws[:, i, :3] = s
             screws[:, i, 3:] = np.cross(centre, s)
     return screws
+
+
+def centred(problem, q) -> tuple:
+    """``problem`` with its movable S joints' charts centred at configuration ``q`` (n,)
+    (:func:`recharted`), and ``q`` in it: where one configuration's Jacobian is judged (its
+    rank, its condition), so that no chart's lock is taken for the mechanism's singularity.
+    ``problem`` and ``q`` themselves without such joints."""
+    joints = movable(problem.linkage, problem.held)
+    if not joints:
+        return problem, np.asarray(q, dtype=float)
+    local, q_local = recharted(problem.linkage, q, joints)
+    return problem.with_linkage(local), q_local
+
+
+def chart_screws(problem, Q, screws):
+    """``screws`` (N, n, 6) at configurations ``Q`` with the movable S joints' screws in the
+    chart centred at each configuration (:func:`local_screws`)."""
+    joints = movable(problem.linkage, problem.held)
+    if not joints:
+        return screws
+    from .kinematics import link_poses
+
+    return local_screws(problem.linkage, link_poses(problem.linkage, Q), screws, joints)

@@ -343,8 +343,16 @@ def _polish(problem, prescribed, candidates):
         if not result.converged or distance(problem, result.q, q) > POLISH:
             return None  # the closed form is wrong for this linkage: let the search decide
         q = wrap(problem, result.q)
+        condition = result.condition
+        if problem.linkage.spherical:   # judged in the S joints' charts centred at q
+            from .chart import chart_screws
+            from .kinematics import pair_axes, pair_screws
+
+            linkage = problem.linkage
+            screws = pair_screws(linkage, pair_axes(linkage, q[None]))
+            condition = float(problem.conditions(chart_screws(problem, q[None], screws))[0])
         if all(distance(problem, q, s.q) > DISTINCT for s in out):
-            out.append(Solution(q, None, result.condition))
+            out.append(Solution(q, None, condition))
     out.sort(key=lambda s: tuple(np.round(s.q, 6)))
     return out
 

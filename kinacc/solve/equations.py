@@ -314,8 +314,13 @@ class RateSystem:
             self._condition = condition_numbers(self.A)
         return self._condition
 
-    def solve(self, rhs, *, what: str, times, check: bool = True) -> LinearSolution:
+    def solve(self, rhs, *, what: str, times, check: bool = True, floor=None) -> LinearSolution:
         """Least-squares solution of ``J_u x = rhs`` (driven pairs' terms already moved over).
+
+        The residual is relative to ``‖b‖ + ‖A‖ ‖x‖`` (weighted) plus ``floor`` (N,), the size
+        of the terms that made ``rhs`` where they cancel (the acceleration equations' Lie
+        products, of size ``Ω²``: a motion whose accelerations are all zero has ``b`` and
+        ``x`` at rounding, and its residual must be judged against ``Ω²``, not against them).
 
         Raises
         ------
@@ -334,6 +339,8 @@ class RateSystem:
             xw = self._least_squares(b)
             r = np.einsum("nij,nj->ni", self.A, xw) - b
         scale = np.linalg.norm(b, axis=-1) + self.norm_A * np.linalg.norm(xw, axis=-1)
+        if floor is not None:
+            scale = scale + floor
         residual = np.linalg.norm(r, axis=-1) / np.where(scale > 0, scale, 1.0)
         if check:
             if self.singular.size:
