@@ -121,7 +121,7 @@ class Result:
 
     @cached_property
     def condition(self) -> np.ndarray:
-        return self.problem.conditions(self.screws)
+        return self.problem.conditions(self.screws, self.problem.task_frame(self.q))
 
     @cached_property
     def residual(self) -> np.ndarray:
@@ -178,7 +178,8 @@ def from_document(root, given=None, urdf: str | None = None):
 
 def problem_for(linkage: Linkage, motion: Motion) -> Problem:
     """The equations that ``motion`` poses for ``linkage``."""
-    return Problem.build(linkage, motion.inputs.keys(), motion.pose is not None)
+    return Problem.build(linkage, motion.inputs.keys(),
+                         motion.pose.task if motion.pose is not None else False)
 
 
 def start_configuration(problem: Problem, branch: Branch, prescribed_start, tol=DEFAULT):
@@ -496,7 +497,8 @@ def rates(problem: Problem, motion: Motion, t, Q, tol: Tolerances = DEFAULT) -> 
     Q = np.array(Q, dtype=float)
     Q[:, list(problem.known)] = prescribed.q
     screws = screws_at(linkage, Q)
-    J = problem.jacobian(screws)
+    frame = problem.task_frame(Q)
+    J = problem.jacobian(screws, frame)
     known, unknown = list(problem.known), list(problem.unknown)
 
     def driven_terms(rates):     # J_in ω_in (or J_in α_in), moved to the right-hand side
@@ -511,7 +513,7 @@ def rates(problem: Problem, motion: Motion, t, Q, tol: Tolerances = DEFAULT) -> 
 
     qdd = np.zeros_like(Q)
     qdd[:, known] = prescribed.qdd
-    rhs = prescribed.A - problem.lie_screws(screws, qd) - driven_terms(prescribed.qdd)
+    rhs = prescribed.A - problem.lie_screws(screws, qd, frame) - driven_terms(prescribed.qdd)
     acceleration = system.solve(rhs, what="acceleration", times=t)
     qdd[:, unknown] = acceleration.x
 

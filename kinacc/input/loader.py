@@ -7,7 +7,8 @@ The format is documented in the README ("The linkage file"). Two ways to describ
   ``T_{i-1,i} = RotZ(θ_i) TransZ(d_i) TransX(a_i) RotX(α_i)``); a serial chain, or one loop
   (``loop: true``) whose last row closes back to the fixed link;
 * ``pairs:`` — links and pairs by axis and point in an assembled reference configuration, for
-  multi-loop linkages.
+  multi-loop linkages; a top-level ``end_effector: {link, point}`` names the link whose motion
+  ``motion.end_effector`` may prescribe (:func:`_end_effector`).
 
 Every error names the file, line and key (:mod:`kinacc.input.source`).
 """
@@ -35,6 +36,7 @@ from ..model.motion import (
     AxisAngleOrientation,
     Branch,
     ConstantOrientation,
+    DirectionTarget,
     EulerOrientation,
     Motion,
     PoseMotion,
@@ -50,7 +52,7 @@ from .values import PAIR_TYPES, expression, quantity, why_refused
 ROTATION_TOLERANCE = 1e-6
 
 _TOP = ("name", "description", "source", "units", "parameters", "dh", "pairs", "model", "links",
-        "fixed", "tool", "base", "motion")
+        "fixed", "tool", "base", "end_effector", "motion")
 _BLANK = ("-", "–", "—", "")
 
 
@@ -122,6 +124,11 @@ def build(root: Located, urdf: str | None = None, given=None):
         raise root.error("give the linkage either as a 'dh' table, as 'pairs' or as a "
                          "'model' (exactly one)")
     reference, limits, chain = None, None, None
+    if "end_effector" in top and "pairs" not in top:
+        raise top["end_effector"].error("a top-level 'end_effector' belongs to the 'pairs' form; "
+                                        "a 'dh' table's (or a model's) end-effector is its last "
+                                        "link, with 'tool'")
+    tool = None
     if urdf is not None or "model" in top:
         from .urdf_form import model_linkage
 
@@ -146,8 +153,11 @@ def build(root: Located, urdf: str | None = None, given=None):
         pairs, links, fixed, reference = pairs_linkage(top["pairs"], top.get("links"),
                                                        top.get("fixed"), units, root)
         end_link = None
+        if "end_effector" in top:
+            end_link, tool = _end_effector(top["end_effector"], links, fixed, units)
     check_pairs(len(pairs), next((top[key] for key in ("dh", "pairs", "model") if key in top), root))
-    tool = _transform(top["tool"], units) if "tool" in top else np.eye(4)
+    if tool is None:
+        tool = _transform(top["tool"], units) if "tool" in top else np.eye(4)
     if chain is not None:   # the URDF tip frame, then the file's tool on it
         tool = chain.tool @ tool
     linkage = Linkage(name=name, length_unit=units.length, pairs=tuple(pairs), links=tuple(links),
@@ -179,6 +189,31 @@ def _motion_length(linkage: Linkage, motion: Motion) -> float:
             continue
         largest = max(largest, float(np.max(np.abs(values))))
     return largest if np.isfinite(largest) else 0.0
+
+
+def _end_effector(node: Located, links, fixed: str, units: Units):
+    """``end_effector: {link: NAME, point: [x, y, z], rotation: {…}}`` of the ``pairs:`` form.
+
+    The point is drawn in the ground frame of the reference configuration, where every link
+    frame is the ground frame, so the tool frame on the link is the translation to the point
+    with the ground's axes — or, with ``rotation`` (as ``tool``'s: matrix, rpy or axis with
+    angle), those axes rotated: the tool's z axis is what a direction task points.
+
+    Returns
+    -------
+    link : str
+    tool : ndarray, shape (4, 4)
+    """
+    entries = node.mapping(required=("link", "point"), optional=("rotation",))
+    link = entries["link"].text()
+    if link not in links:
+        raise entries["link"].error(f"no link named '{clip(link)}'{suggest(link, list(links))}")
+    if link == fixed:
+        raise entries["link"].error(f"'{clip(link)}' is the fixed link: it does not move; name "
+                                    "a moving link")
+    point = np.array([quantity(c, "length", units) for c in entries["point"].sequence(3)])
+    R = _rotation(entries["rotation"], units) if "rotation" in entries else np.eye(3)
+    return link, from_rotation_translation(R, point)
 
 
 # --- units and quantities ----------------------------------------------------------------
@@ -468,12 +503,12 @@ def _motion(node: Located, linkage: Linkage, units: Units, reference=None) -> Mo
     pose = None
     inputs = {}
     if "end_effector" in entries:
-        if linkage.is_closed:
-            raise entries["end_effector"].error("a closed linkage is driven through 'inputs', "
-                                                "not by an end-effector motion")
-        if reference is not None and linkage.end_effector is None:
-            raise entries["end_effector"].error("inverse analysis of a serial arm needs the "
-                                                "'dh' form (it names the end-effector link)")
+        if linkage.end_effector is None:
+            what = "a closed linkage" if linkage.is_closed else "this linkage"
+            raise entries["end_effector"].error(
+                f"{what} has no end-effector link: in the 'pairs' form name it with a top-level "
+                "'end_effector: {link: LINK, point: [x, y, z]}' (a closed 'dh' loop is driven "
+                "through 'inputs')")
         pose = _pose(entries["end_effector"], units)
     if "inputs" in entries:
         for name, cell in entries["inputs"].entries():
@@ -516,8 +551,19 @@ def _grid(node: Located, units: Units) -> TimeGrid:
 
 
 def _pose(node: Located, units: Units) -> PoseMotion:
-    entries = node.mapping(required=("position", "orientation"))
+    """``end_effector: {position, orientation}`` (the pose), ``{position}`` (the tool point
+    only) or ``{position, direction}`` (the tool point and the direction of the tool's z
+    axis: a vector of expressions, normalised)."""
+    entries = node.mapping(required=("position",), optional=("orientation", "direction"))
     position = tuple(expression(c, "length", units) for c in entries["position"].sequence(3))
+    if "orientation" in entries and "direction" in entries:
+        raise entries["direction"].error("give the tool's 'orientation' (a pose) or its "
+                                         "'direction' (the spin about it free), not both")
+    if "direction" in entries:
+        vector = tuple(expression(c, "number", units) for c in entries["direction"].sequence(3))
+        return PoseMotion(position, direction=DirectionTarget(vector))
+    if "orientation" not in entries:
+        return PoseMotion(position)
     orient = entries["orientation"]
     fields = orient.mapping(optional=("matrix", "rpy", "axis", "angle", "euler"))
     if "rpy" in fields or "euler" in fields:

@@ -12,7 +12,9 @@ to match are exact:
   ``ω = Σ_k φ̇_k a_k`` and ``α = Σ_k φ̈_k a_k + Σ_{j<k} φ̇_j a_j × φ̇_k a_k``, with ``a_k`` the
   k-th rotation axis in the ground frame (the Lie-screw structure, for angular velocities);
 * orientation as an angle ``φ(t)`` about a fixed unit axis ``u``: ``R = exp(φ [u])``,
-  ``ω = u φ̇`` and ``α = u φ̈`` (one rotation about a fixed axis: no Lie-product term).
+  ``ω = u φ̇`` and ``α = u φ̈`` (one rotation about a fixed axis: no Lie-product term);
+* partial tasks (:class:`PoseMotion`): the tool point's position only, or with the direction of
+  the tool's z axis (:class:`DirectionTarget`), the orientation (or the spin) left free.
 """
 
 from __future__ import annotations
@@ -137,14 +139,65 @@ class AxisAngleOrientation:
 
 
 @frozen
-class PoseMotion:
-    """End-effector pose as functions of time: origin ``p(t)`` and orientation ``R(t)``."""
+class DirectionTarget:
+    """A tool direction as functions of time: ``z* = d / |d|`` of the vector ``d(t)`` (three
+    :class:`Scaled`), with its exact derivatives. With ``n = |d|``:
 
-    position: tuple  # three Scaled
-    orientation: object  # ConstantOrientation | EulerOrientation | AxisAngleOrientation
+    ``ż* = (ḋ − z* (z*·ḋ)) / n`` and ``z̈* = (d̈ − n̈ z* − 2 ṅ ż*) / n``, where ``ṅ = z*·ḋ``
+    and ``n̈ = ż*·ḋ + z*·d̈`` (from ``d = n z*`` differentiated twice).
+    """
+
+    vector: tuple  # three Scaled
 
     def evaluate(self, t):
-        """Target transform, velocity state and reduced acceleration state at ``t``.
+        """``z*``, ``ż*``, ``z̈*``, each of shape (N, 3).
+
+        Raises
+        ------
+        AnalysisError
+            Where ``d`` vanishes (no direction), naming the first such instant.
+        """
+        jets = [c.jet(t) for c in self.vector]
+        d, d_d, d_dd = (np.stack([j[k] for j in jets], axis=-1) for k in range(3))
+        n = np.linalg.norm(d, axis=-1)
+        bad = np.flatnonzero(~(n > 1e-12 * np.max(np.abs(d), axis=-1, initial=0.0)) | (n == 0))
+        if bad.size:
+            raise AnalysisError("the tool direction vector is zero here: it gives no direction",
+                                t=float(np.asarray(t).reshape(-1)[bad[0]]))
+        z = d / n[:, None]
+        n_d = np.einsum("ni,ni->n", z, d_d)
+        z_d = (d_d - z * n_d[:, None]) / n[:, None]
+        n_dd = np.einsum("ni,ni->n", z_d, d_d) + np.einsum("ni,ni->n", z, d_dd)
+        z_dd = (d_dd - n_dd[:, None] * z - 2.0 * n_d[:, None] * z_d) / n[:, None]
+        return z, z_d, z_dd
+
+
+#: What an end-effector motion prescribes: the full pose (6 equations), the tool point's
+#: position only (3), or the position and the direction of the tool's z axis (5: the spin
+#: about the axis is free).
+TASKS = ("pose", "position", "direction")
+
+
+@frozen
+class PoseMotion:
+    """End-effector motion as functions of time: the tool point ``p(t)`` and either the
+    orientation ``R(t)`` (a pose), nothing more (a position task), or the direction ``z*(t)``
+    of the tool's z axis (a position-and-direction task, 5-axis machining)."""
+
+    position: tuple  # three Scaled
+    orientation: object = None  # ConstantOrientation | EulerOrientation | AxisAngleOrientation
+    direction: DirectionTarget | None = None
+
+    @property
+    def task(self) -> str:
+        """One of :data:`TASKS`."""
+        if self.orientation is not None:
+            return "pose"
+        return "position" if self.direction is None else "direction"
+
+    def evaluate(self, t):
+        """Target transform and the right-hand sides of the task's velocity and acceleration
+        equations at ``t``.
 
         Parameters
         ----------
@@ -153,18 +206,31 @@ class PoseMotion:
         Returns
         -------
         T : ndarray, shape (N, 4, 4)
-            ``ground2end_effector``.
-        V, A_R : ndarray, shape (N, 6)
-            ``(ω ; v_O)`` and ``(α ; a_O − ω × v_O)``, ground frame.
+            ``ground2end_effector``; for a position task its rotation is the identity (unused),
+            for a direction task its z column is ``z*`` (the other two unused).
+        V, A : ndarray, shape (N, 6)
+            Pose: ``V = (ω ; v_O)`` and ``A = A_R = (α ; a_O − ω × v_O)``, ground frame.
+            Position: ``V = (0 ; ṗ)``, ``A = (0 ; p̈)``. Direction: ``V = (ż* ; ṗ)``,
+            ``A = (z̈* ; p̈)`` (the task rows of :func:`kinacc.solve.equations.task_rows`).
         """
         t = np.asarray(t, dtype=float)
         jets = [c.jet(t) for c in self.position]
         p, p_d, p_dd = (np.stack([j[k] for j in jets], axis=-1) for k in range(3))
-        R, omega, alpha = self.orientation.evaluate(t)
-        T = from_rotation_translation(R, p)
-        V = velocity_state(omega, p_d, p)
-        A_R = reduced_acceleration(omega, p_d, alpha, p_dd, p)
-        return T, V, A_R
+        if self.orientation is not None:
+            R, omega, alpha = self.orientation.evaluate(t)
+            T = from_rotation_translation(R, p)
+            return T, velocity_state(omega, p_d, p), reduced_acceleration(omega, p_d, alpha,
+                                                                           p_dd, p)
+        N = t.shape[0]
+        zero = np.zeros((N, 3))
+        R = np.broadcast_to(np.eye(3), (N, 3, 3)).copy()
+        if self.direction is None:
+            return (from_rotation_translation(R, p), np.concatenate([zero, p_d], axis=-1),
+                    np.concatenate([zero, p_dd], axis=-1))
+        z, z_d, z_dd = self.direction.evaluate(t)
+        R[:, :, 2] = z
+        return (from_rotation_translation(R, p), np.concatenate([z_d, p_d], axis=-1),
+                np.concatenate([z_dd, p_dd], axis=-1))
 
 
 @frozen

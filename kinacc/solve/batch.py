@@ -73,9 +73,10 @@ EXACT_BOUND = 1e6
 
 
 def batchable(problem: Problem) -> bool:
-    """Whether the batched path applies: some unknown pair, and no more unknowns than
-    equations (the mobility check has made ``J_u`` of full column rank)."""
-    return 0 < len(problem.unknown) <= problem.n_rows
+    """Whether the batched path applies: some unknown pair, no more unknowns than equations
+    (the mobility check has made ``J_u`` of full column rank), and no partial end-effector
+    task (whose rows need the tool frame: those follow the per-sample path)."""
+    return 0 < len(problem.unknown) <= problem.n_rows and not problem.partial
 
 
 def take(prescribed: Prescribed, index) -> Prescribed:

@@ -74,7 +74,8 @@ def _search(problem: Problem, prescribed: Prescribed, tol: Tolerances,
     found = []
     if converged.size:
         q = Q[converged]
-        condition = problem.conditions(pair_screws(linkage, pair_axes(linkage, q)))
+        condition = problem.conditions(pair_screws(linkage, pair_axes(linkage, q)),
+                                       problem.task_frame(q))
         for row, c in zip(wrap(problem, q), condition):
             if not c <= tol.condition:
                 continue
@@ -117,7 +118,7 @@ def newton_from(problem: Problem, Q, rows: Prescribed, tol: Tolerances = DEFAULT
         active, q, error = active[going], q[going], error[going]
         if iteration == iterations or not active.size or not u:
             break
-        J = problem.jacobian(pair_screws(linkage, pair_axes(linkage, q)))
+        J = problem.jacobian(pair_screws(linkage, pair_axes(linkage, q)), problem.task_frame(q))
         A = problem.weighted_unknown(J)
         dx = (np.linalg.pinv(A) @ error[..., None])[..., 0]
         size = np.max(np.abs(dx), axis=-1)

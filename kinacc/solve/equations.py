@@ -8,6 +8,9 @@ pose is given (``theory.md``, serial chain). With ``σ = ±1`` the direction a s
 * acceleration  ``Σ σ α $ + L = A_R``      (A_R = 0 for a loop),
   ``L = Σ_{i<k} [σ_i ω_i $_i , σ_k ω_k $_k]`` in walk order (:func:`kinacc.geometry.screw.lie_screw`).
 
+An end-effector walk may prescribe less than the pose (:func:`task_rows`): the position of
+the tool point only, or the position and the direction of the tool's z axis.
+
 The driven pairs' columns move to the right-hand side, and the system
 ``J_u x = b`` is solved for the unknown pairs at every sample at once, in the least-squares
 sense with the residual checked (spherical and planar loops have rank 3).
@@ -27,13 +30,74 @@ from .normal import Cholesky
 from .tolerances import DEFAULT, Tolerances
 
 
+def _cross(a, b):
+    """``a × b`` over the last axis of two (N, 3) arrays (faster than ``np.cross`` on stacks)."""
+    return np.stack([a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1], a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2],
+                     a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]], axis=-1)
+
+
+def task_rows(task: str, frame, block):
+    """The rows of a partial end-effector task from the twist rows ``block = (ω ; v)``.
+
+    With ``p`` the tool point and ``z`` the tool's z axis in the ground frame (from ``frame``,
+    the tool frame reached, (N, 4, 4)), a twist ``T = (ω ; v)`` of the end-effector link gives
+
+    * the velocity of the tool point, ``v_P = v + ω × p`` (both tasks), in the linear rows;
+    * the rate of the tool axis, ``ż = ω × z`` (direction task: three rows of rank 2, the spin
+      ``ω·z`` is free), in the angular rows — zero rows for a position task.
+
+    So a task's velocity equations are ``task_rows(J q̇) = (ż* ; ṗ*)`` (``(0 ; ṗ*)``) and, the
+    time derivative of ``T`` being ``Ṫ = Σ σ α $ + L`` (the reduced acceleration ``A_R``),
+    its acceleration equations ``task_rows(Ṫ) + D = (z̈* ; p̈*)`` with :func:`task_drift`
+    ``D``. A pose task keeps the twist rows. ``block`` is (N, 6) or (N, 6, k); the result has
+    its shape.
+    """
+    if task == "pose":
+        return block
+    out = np.zeros_like(block)
+    p = frame[:, :3, 3]
+    column = block.ndim == 3
+    w, v = block[:, :3], block[:, 3:]
+    if column:                       # (N, 3, k): cross products column by column
+        p = p[:, :, None]
+        out[:, 3:] = v + np.cross(w, p, axisa=1, axisb=1, axisc=1)
+        if task == "direction":
+            out[:, :3] = np.cross(w, frame[:, :3, 2][:, :, None], axisa=1, axisb=1, axisc=1)
+        return out
+    out[:, 3:] = v + _cross(w, p)
+    if task == "direction":
+        out[:, :3] = _cross(w, frame[:, :3, 2])
+    return out
+
+
+def task_drift(task: str, frame, twist):
+    """``D``, the terms of a partial task's acceleration equations that the link's twist
+    ``T = (ω ; v)`` (N, 6) gives (:func:`task_rows`):
+
+    * tool point: ``a_P = d/dt (v + ω × p) = v̇ + α × p + ω × v_P`` (``ṗ = v_P``), so the
+      linear rows get ``ω × v_P``;
+    * tool axis: ``z̈ = d/dt (ω × z) = α × z + ω × (ω × z)``, so the angular rows of a
+      direction task get ``ω × (ω × z)``.
+    """
+    D = np.zeros_like(twist)
+    if task == "pose":
+        return D
+    w, v = twist[:, :3], twist[:, 3:]
+    D[:, 3:] = _cross(w, v + _cross(w, frame[:, :3, 3]))
+    if task == "direction":
+        D[:, :3] = _cross(w, _cross(w, frame[:, :3, 2]))
+    return D
+
+
 @frozen
 class Constraint:
-    """A walk with a prescribed end: ``kind`` is ``"loop"`` or ``"end_effector"``."""
+    """A walk with a prescribed end: ``kind`` is ``"loop"`` or ``"end_effector"``; ``task``
+    (an end-effector walk) is what its end must follow (:data:`kinacc.model.motion.TASKS`)."""
 
     kind: str
     start: str
     steps: tuple
+    task: str = "pose"
 
     @cached_property
     def order(self):
@@ -63,12 +127,15 @@ class Problem:
     known: tuple
 
     @classmethod
-    def build(cls, linkage: Linkage, driven, with_pose: bool) -> "Problem":
+    def build(cls, linkage: Linkage, driven, with_pose) -> "Problem":
         """Constraints of ``linkage`` with pairs ``driven`` (indices) and, for inverse analysis,
-        the end-effector pose prescribed."""
+        the end-effector's motion prescribed: ``with_pose`` True (the pose) or a task name
+        (:data:`kinacc.model.motion.TASKS`); the end-effector walk comes first."""
         constraints = [Constraint("loop", _loop_start(linkage, loop), loop) for loop in linkage.loops]
         if with_pose:
-            constraints.insert(0, Constraint("end_effector", linkage.fixed, linkage.end_effector_path))
+            task = "pose" if with_pose is True else str(with_pose)
+            constraints.insert(0, Constraint("end_effector", linkage.fixed,
+                                             linkage.end_effector_path, task))
         driven = tuple(sorted(driven))
         unknown = tuple(i for i in range(len(linkage.pairs)) if i not in driven)
         return cls(linkage, tuple(constraints), unknown, driven)
@@ -76,6 +143,40 @@ class Problem:
     @property
     def n_rows(self) -> int:
         return 6 * len(self.constraints)
+
+    @property
+    def task(self) -> str | None:
+        """The end-effector task (:data:`kinacc.model.motion.TASKS`), None without one."""
+        if self.constraints and self.constraints[0].kind == "end_effector":
+            return self.constraints[0].task
+        return None
+
+    @property
+    def partial(self) -> bool:
+        """Whether the end-effector task prescribes less than the pose (its rows depend on the
+        tool frame reached: :func:`task_rows`)."""
+        return self.task in ("position", "direction")
+
+    def task_frame(self, q, poses=None):
+        """The tool frame reached at configurations ``q`` (N, n), shape (N, 4, 4), that a
+        partial task's rows need; None for other problems."""
+        if not self.partial:
+            return None
+        from .kinematics import link_poses
+
+        linkage = self.linkage
+        if poses is None:
+            poses = link_poses(linkage, np.atleast_2d(q))
+        return poses[linkage.end_effector] @ linkage.tool
+
+    def _project(self, J, frame):
+        """A partial task's rows (:func:`task_rows`) in place of its twist rows (rows 0–5)."""
+        if not self.partial:
+            return J
+        if frame is None:
+            raise ValueError("a partial end-effector task needs the tool frame (task_frame)")
+        J[..., :6, :] = task_rows(self.task, frame, J[..., :6, :])
+        return J
 
     def row_weights(self) -> np.ndarray:
         """Rows scaled so that linear parts are divided by the length scale, shape (6m,)."""
@@ -88,8 +189,9 @@ class Problem:
         L = self.linkage.length_scale
         return np.array([1.0 if p.is_angular else L for p in self.linkage.pairs])
 
-    def jacobian(self, screws) -> np.ndarray:
-        """Unweighted constraint Jacobian ``[σ_k $]``, shape (N, 6m, n)."""
+    def jacobian(self, screws, frame=None) -> np.ndarray:
+        """Unweighted constraint Jacobian ``[σ_k $]``, shape (N, 6m, n); a partial task's rows
+        from the tool frame ``frame`` (:meth:`task_frame`)."""
         n = len(self.linkage.pairs)
         columns = np.swapaxes(screws, -1, -2)  # (N, 6, n)
         # written into a C-contiguous stack: the products of strided views downstream (the
@@ -97,7 +199,7 @@ class Problem:
         J = np.empty(screws.shape[:-2] + (self.n_rows, n))
         for row, c in enumerate(self.constraints):
             np.multiply(columns, c.signs(n), out=J[..., 6 * row:6 * row + 6, :])
-        return J
+        return self._project(J, frame)
 
     def weighted_unknown(self, J) -> np.ndarray:
         """``J_u`` with rows and columns weighted (:meth:`row_weights`, :meth:`column_weights`),
@@ -106,20 +208,29 @@ class Problem:
         weights = self.row_weights()[:, None] * self.column_weights()[u][None, :]
         return (J if len(u) == J.shape[-1] else J[:, :, u]) * weights
 
-    def conditions(self, screws) -> np.ndarray:
+    def conditions(self, screws, frame=None) -> np.ndarray:
         """cond₂ of the weighted ``J_u`` at configurations with pair screws ``screws``
-        (N, n, 6), shape (N,); 1 where no pair is unknown."""
+        (N, n, 6) (and tool frames ``frame``, a partial task), shape (N,); 1 where no pair is
+        unknown."""
         if not self.unknown:
             return np.ones(screws.shape[0])
-        return condition_numbers(self.weighted_unknown(self.jacobian(screws)))
+        return condition_numbers(self.weighted_unknown(self.jacobian(screws, frame)))
 
-    def lie_screws(self, screws, rates) -> np.ndarray:
-        """``L`` of every constraint, stacked: shape (N, 6m)."""
+    def lie_screws(self, screws, rates, frame=None) -> np.ndarray:
+        """``L`` of every constraint, stacked: shape (N, 6m); for a partial task its rows
+        (:func:`task_rows`) plus the drift :func:`task_drift` of the end-effector's twist."""
         parts = []
         for c in self.constraints:
             pairs, signs = c.order
             crossed = rates[:, pairs] if signs is None else rates[:, pairs] * signs
-            parts.append(lie_screw(screws[:, pairs] * crossed[..., None]))
+            rate_screws = screws[:, pairs] * crossed[..., None]
+            lie = lie_screw(rate_screws)
+            if c.kind == "end_effector" and c.task != "pose":
+                if frame is None:
+                    raise ValueError("a partial end-effector task needs the tool frame")
+                lie = task_rows(c.task, frame, lie) + task_drift(c.task, frame,
+                                                                 rate_screws.sum(axis=1))
+            parts.append(lie)
         if len(parts) == 1:
             return parts[0]
         return np.concatenate(parts, axis=-1) if parts else np.zeros((rates.shape[0], 0))

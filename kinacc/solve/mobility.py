@@ -49,7 +49,7 @@ def weighted_jacobian(problem: Problem, q) -> np.ndarray:
     """
     linkage = problem.linkage
     qq = np.asarray(q, dtype=float)[None, :]
-    J = problem.jacobian(pair_screws(linkage, pair_axes(linkage, qq)))[0]
+    J = problem.jacobian(pair_screws(linkage, pair_axes(linkage, qq)), problem.task_frame(qq))[0]
     return J * problem.row_weights()[:, None] * problem.column_weights()[None, :]
 
 

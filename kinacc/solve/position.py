@@ -5,7 +5,10 @@ reaches and ``T*`` the one prescribed, ``T(q + dq) ≈ exp([J dq]) T(q)``, so ea
 
     J_u dq_u = log(T* · T(q)⁻¹)        (twists (ω ; v) in the ground frame)
 
-in the weighted least-squares sense for the unknown pairs. Along the motion the solution of the
+in the weighted least-squares sense for the unknown pairs; a partial end-effector task's rows
+are its tool point's error ``p* − p`` and, with a direction, its tool axis's ``z* − z``
+(:func:`task_error`: ``dp = v_P dt`` and ``dz = (ω × z) dt`` to first order, the rows of
+:func:`kinacc.solve.equations.task_rows`). Along the motion the solution of the
 previous sample, advanced by its velocity, starts the next; a step that does not converge or
 moves further than ``Tolerances.max_step`` from that prediction is halved (sub-stepping), so
 the branch chosen at the start is the one followed.
@@ -76,8 +79,20 @@ def prescribe(problem: Problem, motion: Motion, t) -> Prescribed:
     return Prescribed(t, pose, V, A, q, qd, qdd)
 
 
+def task_error(task: str, target, reached):
+    """A partial task's error rows (N, 6) from the target and reached tool frames (N, 4, 4):
+    ``(0 ; p* − p)`` (position) or ``(z* − z ; p* − p)`` (direction, ``z`` the frames' third
+    column)."""
+    error = np.zeros(target.shape[:-2] + (6,))
+    error[..., 3:] = target[..., :3, 3] - reached[..., :3, 3]
+    if task == "direction":
+        error[..., :3] = target[..., :3, 2] - reached[..., :3, 2]
+    return error
+
+
 def closure_error(problem: Problem, q, prescribed: Prescribed, poses=None):
-    """Twist from where each walk ends to where it must end, ``log(T* · T(q)⁻¹)``.
+    """Twist from where each walk ends to where it must end, ``log(T* · T(q)⁻¹)`` (a partial
+    task's rows: :func:`task_error`).
 
     Parameters
     ----------
@@ -97,6 +112,9 @@ def closure_error(problem: Problem, q, prescribed: Prescribed, poses=None):
             # the end-effector walk is the tree path to its link
             reached = poses[linkage.end_effector] @ linkage.tool
             target = prescribed.pose
+            if c.task != "pose":
+                parts.append(task_error(c.task, target, reached))
+                continue
         else:
             target = poses[c.start]
             reached = target @ walk_transform(linkage, c.steps, q)
@@ -148,7 +166,8 @@ def newton(problem: Problem, q_start, prescribed: Prescribed, tol: Tolerances = 
         residual = float(np.linalg.norm(error))
         if not u:
             return NewtonResult(q[0], residual, iteration, residual < tol.position, 1.0)
-        J = problem.jacobian(pair_screws(linkage, pair_axes(linkage, q, poses)))[0]
+        J = problem.jacobian(pair_screws(linkage, pair_axes(linkage, q, poses)),
+                             problem.task_frame(q, poses))[0]
         A = J[:, u] * rw[:, None] * cw[None, :]
         if residual < tol.position or iteration == tol.max_iterations or not np.isfinite(residual):
             S = np.linalg.svd(A, compute_uv=False)
@@ -169,7 +188,7 @@ def rates_at(problem: Problem, q, prescribed: Prescribed):
 
     linkage = problem.linkage
     qq = q[None, :]
-    J = problem.jacobian(pair_screws(linkage, pair_axes(linkage, qq)))
+    J = problem.jacobian(pair_screws(linkage, pair_axes(linkage, qq)), problem.task_frame(qq))
     known = list(problem.known)
     rhs = prescribed.V - np.einsum("nij,nj->ni", J[:, :, known], prescribed.qd)
     sol = solve_rates(problem, J, rhs, what="velocity", times=prescribed.t, check=False)

@@ -160,14 +160,15 @@ def detect(problem: Problem) -> WristArm | None:
 def _detect(problem: Problem) -> WristArm | None:
     """The wrist-partitioned arm ``problem`` poses, or None if it is not one.
 
-    Qualifies: inverse analysis (end-effector pose prescribed, no driven pair) of a serial
+    Qualifies: inverse analysis (end-effector pose — the full pose — prescribed, no driven pair) of a serial
     chain of six revolute pairs crossed from the fixed link outwards, whose axes 4, 5, 6 meet
     at one point, with adjacent axes of the wrist not parallel and the position subproblem not
     degenerate (the wrist centre off axis 3; axes 1, 2 not coincident).
     """
     linkage = problem.linkage
     if (linkage.is_closed or problem.known or len(problem.constraints) != 1
-            or problem.constraints[0].kind != "end_effector" or len(linkage.pairs) != 6):
+            or problem.constraints[0].kind != "end_effector" or problem.task != "pose"
+            or len(linkage.pairs) != 6):
         return None
     path = linkage.end_effector_path
     if len(path) != 6 or any(s.sign != 1 for s in path):

@@ -369,7 +369,7 @@ def accuracy(grid_residual: float, stencil: Result, problem) -> dict:
     weights = problem.column_weights()
     q_scale = max(1.0, float(np.max(np.abs(stencil.q / weights), initial=0.0)))
     if unknown and problem.constraints:
-        J = problem.jacobian(stencil.screws)[:, :, unknown]
+        J = problem.jacobian(stencil.screws, problem.task_frame(stencil.q))[:, :, unknown]
         A = J * problem.row_weights()[None, :, None] * weights[unknown][None, None, :]
         sigma_min = float(np.min(np.linalg.svd(A, compute_uv=False)[:, -1]))
         residual = max(float(grid_residual), float(np.max(stencil.residual)))
