@@ -51,7 +51,7 @@ NEWTON = newton_linkages()
 
 
 def test_the_newton_linkages_are_the_expected_ones():
-    assert [p.stem for p in NEWTON] == ["bennett", "offset-wrist-6r", "planar-four-bar",
+    assert [p.stem for p in NEWTON] == ["bennett", "offset-wrist-6r", "planar-3rpr", "planar-four-bar",
                                         "redundant-7r", "six-bar", "slider-crank",
                                         "spherical-four-bar"]
 

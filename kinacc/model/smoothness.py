@@ -294,11 +294,13 @@ def singularity(expression: ex.Expression, start: float, stop: float, pieces: in
 
 def motion_expressions(motion) -> list:
     """Every expression of ``t`` a :class:`~kinacc.model.motion.Motion` holds (its inputs, the
-    end-effector's position and orientation angles)."""
+    end-effector's position, orientation angles and tool direction)."""
     found = [motion.inputs[i] for i in sorted(motion.inputs)]
     pose = motion.pose
     if pose is not None:
         found += list(pose.position)
+        if pose.direction is not None:
+            found += list(pose.direction.vector)
         orientation = pose.orientation
         found += list(getattr(orientation, "angles", ()))
         if getattr(orientation, "angle", None) is not None:

@@ -216,7 +216,15 @@ def _pose_lines(result: Result, motion, k: int) -> list:
         return []
     lines = []
     u = result.linkage.length_unit
-    if motion.pose is not None:
+    task = None if motion.pose is None else motion.pose.task
+    if task in ("position", "direction"):
+        T = motion.pose.evaluate(result.t[k:k + 1])[0][0]
+        point = ", ".join(f"{x:.6g}" for x in T[:3, 3])
+        lines.append(f"end-effector point prescribed: ({point}) {u}")
+        if task == "direction":
+            axis = ", ".join(f"{x:.6g}" for x in np.where(np.abs(T[:3, 2]) < 1e-12, 0.0, T[:3, 2]))
+            lines.append(f"  tool axis z = ({axis}), the spin about it free")
+    elif task == "pose":
         T = motion.pose.evaluate(result.t[k:k + 1])[0][0]
         origin = ", ".join(f"{x:.6g}" for x in T[:3, 3])
         R = np.where(np.abs(T[:3, :3]) < 1e-12, 0.0, T[:3, :3])   # re-orthonormalisation noise

@@ -187,15 +187,19 @@ def check_count(problem: Problem, prescribed: Prescribed, guess, motion=None,
     """The number of inputs against the generic mobility, before any assembly with the inputs
     is attempted (cheap: :data:`GENERIC_STARTS` Newton solves with nothing driven).
 
+    A problem with an end-effector task is counted by :func:`check_task` instead: its
+    equations are the loops' and the task's together.
+
     Raises
     ------
     InputError
         The count is wrong, or the linkage is a structure. Nothing is raised when no assembly
         is found at all (the analysis then says it cannot assemble).
     """
+    if problem.task is not None:
+        check_task(problem, motion, tol, prescribed, guess)
+        return
     if not problem.linkage.is_closed:
-        if problem.constraints:
-            check_task(problem, motion, tol)
         return
     assemblies = free_assemblies(problem, prescribed, guess, tol)
     if not assemblies:
@@ -205,17 +209,51 @@ def check_count(problem: Problem, prescribed: Prescribed, guess, motion=None,
     _check_generic(problem, prescribed, Js, rank, n_u, motion, tol)  # rank_u = n_u: count only
 
 
-def check_task(problem: Problem, motion=None, tol: Tolerances = DEFAULT) -> None:
-    """A serial arm's end-effector task, with its driven pairs, determines the other pairs.
+def loop_assemblies(problem: Problem, prescribed: Prescribed, guess, tol: Tolerances = DEFAULT):
+    """Configurations where every loop of ``problem``'s linkage closes, nothing driven and no
+    task (:func:`free_assemblies` of the loops alone): where a task's rank is judged."""
+    linkage = problem.linkage
+    loops = Problem.build(linkage, (), with_pose=False)
+    N = prescribed.t.shape[0]
+    zero = np.zeros((N, loops.n_rows))
+    empty = np.zeros((N, 0))
+    rows = Prescribed(prescribed.t, None, zero, zero, empty, empty, empty)
+    return free_assemblies(loops, rows, guess, tol)
 
-    The pose equations ``J_u ω_u = V − J_in ω_in`` (``theory.md``, serial chain) determine the
-    n_u unknown pair rates only when ``J_u`` has full column rank. The generic ranks (the
-    largest at :data:`GENERIC_STARTS` seeded configurations, any configuration being an
-    assembly of an open chain) are r, of all pairs' columns — the number of independent task
-    equations — and r_u, of the unknown pairs' columns. With n_u > r the arm is redundant for
-    the task (a continuum of solutions, a self-motion): n_u − r more pairs must be prescribed
-    under ``inputs``. With n_u ≤ r but r_u < n_u, the driven pairs are ones the task already
-    fixes: other pairs must be chosen.
+
+def task_configurations(problem: Problem, prescribed: Prescribed = None, guess=None,
+                        tol: Tolerances = DEFAULT) -> list:
+    """Generic configurations for the rank of a task's equations: :data:`GENERIC_STARTS`
+    seeded ones for an open chain (every configuration is an assembly), the loops'
+    assemblies (:func:`loop_assemblies`) for a closed linkage."""
+    linkage = problem.linkage
+    n = len(linkage.pairs)
+    if linkage.is_closed:
+        if prescribed is None:
+            return []
+        start = np.zeros(n) if guess is None else guess
+        return loop_assemblies(problem, prescribed, start, tol)
+    rng = np.random.default_rng(GENERIC_SEED)
+    angular = np.array([p.is_angular for p in linkage.pairs])
+    return [np.where(angular, rng.uniform(-math.pi, math.pi, n),
+                     rng.uniform(-1, 1, n) * linkage.length_scale) for _ in range(GENERIC_STARTS)]
+
+
+def check_task(problem: Problem, motion=None, tol: Tolerances = DEFAULT, prescribed=None,
+               guess=None, configurations=None) -> None:
+    """An end-effector task, with the loops and the driven pairs, determines the other pairs.
+
+    The equations ``J_u ω_u = V − J_in ω_in`` (``theory.md``; the end-effector task's rows
+    and every loop's) determine the n_u unknown pair rates only when ``J_u`` has full column
+    rank. The generic ranks (the largest at :func:`task_configurations`, or at
+    ``configurations``) are r, of all pairs' columns — the number of independent equations of
+    the loops and the task (a position task has 3, a position and direction task 5, a pose 6,
+    fewer for a planar or spherical linkage) — and r_u, of the unknown pairs' columns. With
+    n_u > r the problem is redundant for the task (a continuum of solutions, a self-motion):
+    n_u − r more pairs must be prescribed under ``inputs``. With n_u < r the task and the
+    driven pairs over-determine it. With n_u = r but r_u < n_u, the driven pairs are ones the
+    task already fixes: other pairs must be chosen. A closed linkage whose loops alone have
+    rank n is a structure.
 
     Raises
     ------
@@ -223,12 +261,12 @@ def check_task(problem: Problem, motion=None, tol: Tolerances = DEFAULT) -> None
         With the counts and pairs that could be prescribed.
     """
     linkage = problem.linkage
+    if configurations is None:
+        configurations = task_configurations(problem, prescribed, guess, tol)
+    if not configurations:
+        return
     n, unknown = len(linkage.pairs), list(problem.unknown)
-    rng = np.random.default_rng(GENERIC_SEED)
-    angular = np.array([p.is_angular for p in linkage.pairs])
-    Js = [weighted_jacobian(problem, np.where(angular, rng.uniform(-math.pi, math.pi, n),
-                                              rng.uniform(-1, 1, n) * linkage.length_scale))
-          for _ in range(GENERIC_STARTS)]
+    Js = [weighted_jacobian(problem, q) for q in configurations]
     rank = max(numeric_rank(J, tol) for J in Js)
     rank_u = max(numeric_rank(J[:, unknown], tol) for J in Js)
     n_u = len(unknown)
@@ -238,20 +276,32 @@ def check_task(problem: Problem, motion=None, tol: Tolerances = DEFAULT) -> None
     key = "motion.inputs" if "motion.inputs" in lines else "motion.end_effector"
     where = {"file": linkage.source, "line": lines.get(key), "key": key}
     names = linkage.pair_names
+    s = "s" if rank != 1 else ""
+    equations = f"{rank} independent equation{s} of the end-effector task"
+    if linkage.is_closed:
+        loops = max(numeric_rank(J[6:], tol) for J in Js)
+        if loops == n:
+            raise InputError(f"this linkage cannot move: its loops alone fix all {n} pairs "
+                             f"(rank {loops} of the loop equations), it is a structure; check "
+                             "the axes and points", **where)
+        equations = (f"{rank} independent equation{s} ({loops} of the loops, {rank - loops} of "
+                     "the end-effector task)")
+    what = "the linkage" if linkage.is_closed else "the arm"
     if n_u < rank:
         k, spare = len(problem.known), n - rank
         fix = ("remove 'inputs'" if spare == 0 else
                f"drive at most {spare} pair{'s' if spare != 1 else ''}")
-        raise InputError(f"the end-effector task has {rank} independent equations and fixes "
+        have = f"the loops and the end-effector task have {rank}" if linkage.is_closed else \
+            f"the end-effector task has {rank}"
+        raise InputError(f"{have} independent equation{s} and fix{'' if linkage.is_closed else 'es'} "
                          f"{rank} of the {n} pairs, but {k} {'is' if k == 1 else 'are'} driven "
-                         f"({_input_names(problem)}): the task over-determines the arm; {fix}",
+                         f"({_input_names(problem)}): the task over-determines {what}; {fix}",
                          **where)
     if n_u > rank:
         extra = n_u - rank
         hint = _suggest([J[:, unknown] for J in Js], extra, [names[i] for i in unknown], tol)
-        raise InputError(f"{n_u} unknown pair{'s' if n_u != 1 else ''} but {rank} independent "
-                         f"equation{'s' if rank != 1 else ''} of the end-effector task: a "
-                         f"continuum of solutions (the arm is redundant by {extra}); prescribe "
+        raise InputError(f"{n_u} unknown pair{'s' if n_u != 1 else ''} but {equations}: a "
+                         f"continuum of solutions ({what} is redundant by {extra}); prescribe "
                          f"{extra} more pair{'s' if extra != 1 else ''} under 'inputs' beside "
                          f"'end_effector'" + hint.replace("could be the input", "will do"), **where)
     free = n_u - rank_u
@@ -293,9 +343,13 @@ def check_mobility(problem: Problem, q, prescribed: Prescribed, motion=None, gue
     n = len(problem.linkage.pairs)
     if n - rank == len(problem.known) and rank_u == len(problem.unknown):
         return n - rank
-    others = free_assemblies(problem, prescribed, q if guess is None else guess, tol)
-    Js, rank, rank_u = _generic(problem, prescribed, [q] + others, tol)
-    _check_generic(problem, prescribed, Js, rank, rank_u, motion, tol)
+    if problem.task is not None:
+        others = loop_assemblies(problem, prescribed, q if guess is None else guess, tol)
+        check_task(problem, motion, tol, configurations=[q] + others)
+    else:
+        others = free_assemblies(problem, prescribed, q if guess is None else guess, tol)
+        Js, rank, rank_u = _generic(problem, prescribed, [q] + others, tol)
+        _check_generic(problem, prescribed, Js, rank, rank_u, motion, tol)
     S = np.linalg.svd(Js[0][:, list(problem.unknown)], compute_uv=False)
     condition = S[0] / S[-1] if S[-1] > 0 else math.inf
     raise AnalysisError(f"the start is a singular configuration (cond(J) = {condition:.3g}) with "
@@ -319,6 +373,14 @@ def unassembled(problem: Problem, prescribed: Prescribed, guess, error: Analysis
     if not problem.linkage.is_closed:
         raise error
     t = float(prescribed.t[0])
+    if problem.task is not None:
+        assemblies = loop_assemblies(problem, prescribed, guess, tol)
+        if assemblies:
+            check_task(problem, motion, tol, configurations=assemblies)
+        inputs = (f" with inputs {_input_values(problem, prescribed)}" if problem.known else "")
+        raise AnalysisError(f"cannot assemble the linkage{inputs} with the end-effector at its "
+                            "prescribed start: the loops do not close there (outside the "
+                            "workspace?)", t=t)
     assemblies = free_assemblies(problem, prescribed, guess, tol)
     if not assemblies:
         raise AnalysisError("cannot assemble the linkage: its loops do not close in any "
