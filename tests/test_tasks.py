@@ -343,7 +343,7 @@ def test_6r_arm_with_a_direction_task_is_redundant_by_1(tmp_path):
 def test_3rpr_with_a_position_task_is_redundant_by_its_rotation(tmp_path):
     text = (linkage_dir() / "planar-3rpr.yaml").read_text()
     text = text.replace("    orientation: {axis: [0, 0, 1], angle: 0.2*sin(t) rad}\n", "")
-    path, message = _error(tmp_path, text)
+    _, message = _error(tmp_path, text)
     assert ("key 'motion.end_effector': 9 unknown pairs but 8 independent equations (6 of the "
             "loops, 2 of the end-effector task): a continuum of solutions (the linkage is "
             "redundant by 1); prescribe 1 more pair under 'inputs'") in message
@@ -352,7 +352,7 @@ def test_3rpr_with_a_position_task_is_redundant_by_its_rotation(tmp_path):
 def test_3rpr_with_a_pose_task_and_an_input_is_over_determined(tmp_path):
     text = (linkage_dir() / "planar-3rpr.yaml").read_text().replace(
         "  end_effector:   ", "  inputs: {leg1: 350}\n  end_effector:   ")
-    path, message = _error(tmp_path, text)
+    _, message = _error(tmp_path, text)
     assert ("key 'motion.inputs': the loops and the end-effector task have 9 independent "
             "equations and fix 9 of the 9 pairs, but 1 is driven (leg1): the task "
             "over-determines the linkage; remove 'inputs'") in message
@@ -375,7 +375,7 @@ def test_task_input_errors_name_the_place(tmp_path, edit, key, words):
 
 
 def test_a_top_level_end_effector_belongs_to_the_pairs_form(tmp_path):
-    path, message = _error(tmp_path, ARM_3R.replace("tool:", "end_effector: {link: '3', point: "
+    _, message = _error(tmp_path, ARM_3R.replace("tool:", "end_effector: {link: '3', point: "
                                                     "[1, 2, 3]}\ntool:"))
     assert "key 'end_effector'" in message and "belongs to the 'pairs' form" in message
 
