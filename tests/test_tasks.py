@@ -146,20 +146,27 @@ def test_planar_3rpr_leg_lengths_follow_the_closed_form_along_the_whole_motion()
     assert np.max(result.residual) <= 1e-11
 
 
-def test_planar_3rpr_is_batched_as_the_per_sample_continuation():
+def _batched_and_per_sample(linkage, motion, intervals):
+    """The batched continuation's path (as the analysis follows it) and the per-sample one,
+    from the same start."""
     from kinacc.analysis import problem_for
     from kinacc.solve import batch
-    from kinacc.solve.position import prescribe
+    from kinacc.solve.position import follow, prescribe
 
-    linkage, motion = kinacc.load(str(linkage_dir() / "planar-3rpr.yaml"))
     problem = problem_for(linkage, motion)
     assert batch.batchable(problem)
-    result = kinacc.analyse(linkage, motion, intervals=60)
-    prescribed = prescribe(problem, motion, result.t)
-    from kinacc.solve.position import follow
-
+    t = np.linspace(motion.grid.start, motion.grid.stop, intervals + 1)
+    result = kinacc.analyse(linkage, motion, intervals=intervals)
+    prescribed = prescribe(problem, motion, t)
+    batched = batch.follow(problem, motion, prescribed, result.q[0])
     per_sample = follow(problem, motion, prescribed, result.q[0])
-    assert np.max(np.abs(per_sample - result.q) / problem.column_weights()) <= 1e-9
+    return batched, per_sample, problem.column_weights()
+
+
+def test_planar_3rpr_is_batched_as_the_per_sample_continuation():
+    linkage, motion = kinacc.load(str(linkage_dir() / "planar-3rpr.yaml"))
+    batched, per_sample, weights = _batched_and_per_sample(linkage, motion, 60)
+    assert np.max(np.abs(per_sample - batched) / weights) <= 1e-9
 
 
 # --- a five-bar whose coupler point follows a path: planar position task ------------------
@@ -278,6 +285,16 @@ def test_direction_target_derivatives_are_those_of_the_normalised_vector():
     fd1, fd2 = derivatives(unit, t, 1e-3)
     assert relative(z_d, fd1) <= 1e-10
     assert relative(z_dd, fd2) <= 1e-8
+
+
+@pytest.mark.parametrize("text", [ARM_3R, FIVE_BAR, FIVE_AXIS],
+                         ids=["3r-position", "five-bar-path", "five-axis"])
+def test_partial_tasks_are_batched_as_the_per_sample_continuation(tmp_path, text):
+    """The batched Newton (its closure error and Jacobian of a partial task's rows) follows
+    the per-sample path (:mod:`kinacc.solve.position`) to Newton's accuracy."""
+    linkage, motion = kinacc.load(write(tmp_path, text))
+    batched, per_sample, weights = _batched_and_per_sample(linkage, motion, 120)
+    assert np.max(np.abs(per_sample - batched) / weights) <= 1e-9
 
 
 # --- kinacc check and the CLI on the new cases ---------------------------------------------

@@ -44,10 +44,10 @@ import math
 
 import numpy as np
 
-from .equations import Problem, _svd_condition
+from .equations import Problem, _svd_condition, task_rows
 from .kinematics import _times_constant, screws_of_frames, tree_frames
 from .normal import Cholesky
-from .position import Prescribed, advance, rates_at
+from .position import Prescribed, advance, rates_at, task_error
 from .tolerances import DEFAULT, Tolerances
 
 #: Coarse pass: at most every STRIDE-th sample.
@@ -73,10 +73,9 @@ EXACT_BOUND = 1e6
 
 
 def batchable(problem: Problem) -> bool:
-    """Whether the batched path applies: some unknown pair, no more unknowns than equations
-    (the mobility check has made ``J_u`` of full column rank), and no partial end-effector
-    task (whose rows need the tool frame: those follow the per-sample path)."""
-    return 0 < len(problem.unknown) <= problem.n_rows and not problem.partial
+    """Whether the batched path applies: some unknown pair, and no more unknowns than
+    equations (the mobility check has made ``J_u`` of full column rank)."""
+    return 0 < len(problem.unknown) <= problem.n_rows
 
 
 def take(prescribed: Prescribed, index) -> Prescribed:
@@ -132,17 +131,31 @@ def closure(problem: Problem, q, pose=None):
     Returns
     -------
     error : ndarray, shape (N, 6m)
-        ``log(T* · T(q)⁻¹)`` of every constraint, rows weighted (:meth:`Problem.row_weights`).
+        ``log(T* · T(q)⁻¹)`` of every constraint, rows weighted (:meth:`Problem.row_weights`);
+        a partial task's rows ``(z* − z ; p* − p)`` (:func:`kinacc.solve.position.task_error`).
     screws : ndarray, shape (N, n, 6)
+    tool : ndarray, shape (N, 4, 4) or None
+        The tool frame reached, for a partial task's rows (:meth:`Problem.task_frame`).
     """
     linkage = problem.linkage
     N = q.shape[0]
     poses, frames = tree_frames(linkage, q)
     error = np.empty((N, problem.n_rows))
     chords = iter(linkage.chords)
+    tool = None
     for row, c in enumerate(problem.constraints):
         if c.kind == "end_effector":
             reached = _times_constant(poses[linkage.end_effector], linkage.tool)
+            if c.task != "pose":
+                R, p = reached
+                tool = np.zeros((N, 4, 4))
+                for i in range(3):
+                    for j in range(3):
+                        tool[:, i, j] = R[i][j]
+                    tool[:, i, 3] = p[i]
+                tool[:, 3, 3] = 1.0
+                error[:, 6 * row:6 * row + 6] = task_error(c.task, pose, tool)
+                continue
             target = ([[pose[:, i, j] for j in range(3)] for i in range(3)],
                       [pose[:, i, 3] for i in range(3)])
         else:
@@ -152,7 +165,7 @@ def closure(problem: Problem, q, pose=None):
             target = poses[pair.child]
         for i, x in enumerate(_log(*_mismatch(target, reached))):
             error[:, 6 * row + i] = x
-    return error * problem.row_weights(), screws_of_frames(linkage, frames, N)
+    return error * problem.row_weights(), screws_of_frames(linkage, frames, N), tool
 
 
 class LeastSquares:
@@ -189,12 +202,13 @@ class LeastSquares:
         return ok
 
 
-def weighted_jacobian(problem: Problem, screws):
+def weighted_jacobian(problem: Problem, screws, tool=None):
     """The weighted ``J_u`` (:meth:`Problem.weighted_unknown` of :meth:`Problem.jacobian`)
     straight from the pair screws, shape (N, 6m, n_u): constraint c's block of column k is
-    ``σ_c(k) $_k`` (``theory.md``), rows and columns weighted. Written as its transpose, one
-    contiguous product per constraint, where the general route moves strided views (several
-    times slower on stacks of thousands)."""
+    ``σ_c(k) $_k`` (``theory.md``), rows and columns weighted (a partial task's block from
+    the tool frames ``tool``: :func:`kinacc.solve.equations.task_rows`). Written as its
+    transpose, one contiguous product per constraint, where the general route moves strided
+    views (several times slower on stacks of thousands)."""
     u = list(problem.unknown)
     n = len(problem.linkage.pairs)
     cw = problem.column_weights()[u]
@@ -202,12 +216,16 @@ def weighted_jacobian(problem: Problem, screws):
     S = screws[:, u, :]
     At = np.empty((len(screws), len(u), problem.n_rows))
     for row, c in enumerate(problem.constraints):
+        if c.kind == "end_effector" and c.task != "pose":
+            block = np.swapaxes(S * (c.signs(n)[u] * cw)[:, None], -1, -2)      # (N, 6, u)
+            At[:, :, 6 * row:6 * row + 6] = np.swapaxes(task_rows(c.task, tool, block), -1, -2) * rw
+            continue
         coef = (c.signs(n)[u] * cw)[:, None] * rw[None, :]
         np.multiply(S, coef, out=At[:, :, 6 * row:6 * row + 6])
     return np.swapaxes(At, -1, -2)
 
 
-def driven_terms(problem: Problem, screws, rates):
+def driven_terms(problem: Problem, screws, rates, tool=None):
     """``J_in ω_in`` (or ``J_in α_in``), unweighted, shape (N, 6m): the driven pairs' part of
     the velocity (acceleration) equations, moved to the right-hand side."""
     known = list(problem.known)
@@ -215,12 +233,15 @@ def driven_terms(problem: Problem, screws, rates):
     out = np.empty((len(screws), problem.n_rows))
     S = screws[:, known, :]
     for row, c in enumerate(problem.constraints):
-        out[:, 6 * row:6 * row + 6] = np.einsum("nki,nk->ni", S, rates * c.signs(n)[known])
+        block = np.einsum("nki,nk->ni", S, rates * c.signs(n)[known])
+        if c.kind == "end_effector" and c.task != "pose":
+            block = task_rows(c.task, tool, block)
+        out[:, 6 * row:6 * row + 6] = block
     return out
 
 
-def _system(problem: Problem, screws):
-    return LeastSquares(weighted_jacobian(problem, screws))
+def _system(problem: Problem, screws, tool=None):
+    return LeastSquares(weighted_jacobian(problem, screws, tool))
 
 
 def newton(problem: Problem, Q, prescribed: Prescribed, tol: Tolerances = DEFAULT,
@@ -234,6 +255,8 @@ def newton(problem: Problem, Q, prescribed: Prescribed, tol: Tolerances = DEFAUL
     converged : ndarray, shape (N,) bool
     screws : ndarray, shape (N, n, 6)
         At the returned configurations.
+    tool : ndarray, shape (N, 4, 4) or None
+        The tool frames there, for a partial task (:func:`closure`); None otherwise.
     """
     u = np.array(problem.unknown)
     known = list(problem.known)
@@ -244,32 +267,37 @@ def newton(problem: Problem, Q, prescribed: Prescribed, tol: Tolerances = DEFAUL
     N = len(Q)
     residual = np.full(N, np.inf)
     screws = np.empty((N, Q.shape[1], 6))
+    tools = np.empty((N, 4, 4)) if problem.partial else None
     active = np.arange(N)
     for iteration in range(iterations + 1):
         pose = None if prescribed.pose is None else prescribed.pose[active]
         with np.errstate(all="ignore"):
-            error, here = closure(problem, Q[active], pose)
+            error, here, tool = closure(problem, Q[active], pose)
             res = np.sqrt(np.einsum("ni,ni->n", error, error))
         residual[active] = res
         stop = (res < tol.position) | ~np.isfinite(res) | (iteration == iterations)
         screws[active[stop]] = here[stop]
+        if tools is not None:
+            tools[active[stop]] = tool[stop]
         go = ~stop
         if not go.any():
             break
         active = active[go]
-        system = _system(problem, here[go])
+        system = _system(problem, here[go], None if tool is None else tool[go])
         with np.errstate(all="ignore"):
             step = system.solve(error[go]) * cw
         if len(u) == Q.shape[1]:
             Q[active] += step
         else:
             Q[active[:, None], u] += step
-    return Q, residual < tol.position, screws
+    return Q, residual < tol.position, screws, tools
 
 
-def velocities(problem: Problem, screws, prescribed: Prescribed, tol: Tolerances = DEFAULT):
-    """Pair rates at solved configurations (``J_u q̇_u = V − J_in q̇_in``, ``theory.md``) and
-    which samples are regular (cond₂ ≤ ``tol.condition``).
+def velocities(problem: Problem, screws, prescribed: Prescribed, tol: Tolerances = DEFAULT,
+               tool=None):
+    """Pair rates at solved configurations (``J_u q̇_u = V − J_in q̇_in``, ``theory.md``; the
+    tool frames ``tool`` for a partial task's rows) and which samples are regular
+    (cond₂ ≤ ``tol.condition``).
 
     Returns
     -------
@@ -277,10 +305,10 @@ def velocities(problem: Problem, screws, prescribed: Prescribed, tol: Tolerances
     regular : ndarray, shape (N,) bool
     """
     known, unknown = list(problem.known), list(problem.unknown)
-    system = _system(problem, screws)
+    system = _system(problem, screws, tool)
     rhs = prescribed.V
     if known:
-        rhs = rhs - driven_terms(problem, screws, prescribed.qd)
+        rhs = rhs - driven_terms(problem, screws, prescribed.qd, tool)
     qd = np.zeros((len(screws), len(problem.linkage.pairs)))
     with np.errstate(all="ignore"):
         qd[:, unknown] = system.solve(rhs * problem.row_weights()) * problem.column_weights()[unknown]
@@ -350,8 +378,8 @@ def _coarse(problem, prescribed: Prescribed, q0, qd0, stride: int, tol):
             predicted = hermite(np.full(n, t[a]), Q[-2], QD[-2], np.full(n, t[b]), Q[-1], QD[-1],
                                 t[idx])
         window = take(prescribed, idx)
-        Qw, converged, screws = newton(problem, predicted, window, tol, COARSE_ITERATIONS)
-        qd, regular = velocities(problem, screws, window, tol)
+        Qw, converged, screws, tool = newton(problem, predicted, window, tol, COARSE_ITERATIONS)
+        qd, regular = velocities(problem, screws, window, tol, tool)
         distance = np.max(np.abs(Qw - predicted) / weights, axis=1)
         good = _leading(converged & regular & (distance <= tol.max_step))
         if good == 0:
@@ -391,8 +419,8 @@ def segment(problem: Problem, prescribed: Prescribed, q0, tol: Tolerances = DEFA
     if N == 1:
         return Q, accepted
     first = take(prescribed, slice(0, 1))
-    _, _, screws0 = newton(problem, q0[None], first, tol, 0)
-    qd0 = velocities(problem, screws0, first, tol)[0][0]
+    _, _, screws0, tool0 = newton(problem, q0[None], first, tol, 0)
+    qd0 = velocities(problem, screws0, first, tol, tool0)[0][0]
     coarse, Qc, QDc = _coarse(problem, prescribed, q0, qd0, STRIDE, tol)
     if len(coarse) < 2:
         return Q, accepted
@@ -405,8 +433,8 @@ def segment(problem: Problem, prescribed: Prescribed, q0, tol: Tolerances = DEFA
     on_coarse = fine == coarse[b]
     predicted[on_coarse] = Qc[b[on_coarse]]
     rows = take(prescribed, fine)
-    Qf, converged, screws = newton(problem, predicted, rows, tol, FILL_ITERATIONS)
-    qd, regular = velocities(problem, screws, rows, tol)
+    Qf, converged, screws, tool = newton(problem, predicted, rows, tol, FILL_ITERATIONS)
+    qd, regular = velocities(problem, screws, rows, tol, tool)
     jump = _jumps(problem, t[fine], Qf, qd, t[0], q0, qd0)
     Q[fine] = Qf
     accepted[fine] = converged & regular & (jump <= min(tol.max_step, GUARD))
@@ -486,14 +514,14 @@ def continue_to(problem: Problem, motion, grid_t, Q, at, tol: Tolerances = DEFAU
         return out
     grid_rows = np.unique(k[off])
     here = prescribe(problem, motion, grid_t[grid_rows])
-    _, _, screws = newton(problem, Q[grid_rows], here, tol, 0)
+    _, _, screws, tool = newton(problem, Q[grid_rows], here, tol, 0)
     qd_grid = np.empty((len(Q), Q.shape[1]))
-    qd_grid[grid_rows] = velocities(problem, screws, here, tol)[0]
+    qd_grid[grid_rows] = velocities(problem, screws, here, tol, tool)[0]
     targets = prescribe(problem, motion, at[off])
     start_q, start_qd = Q[k[off]], qd_grid[k[off]]
     predicted = start_q + start_qd * (at[off] - grid_t[k[off]])[:, None]
-    Qa, converged, screws = newton(problem, predicted, targets, tol, tol.max_iterations)
-    _, regular = velocities(problem, screws, targets, tol)
+    Qa, converged, screws, tool = newton(problem, predicted, targets, tol, tol.max_iterations)
+    _, regular = velocities(problem, screws, targets, tol, tool)
     jump = np.max(np.abs(Qa - predicted) / problem.column_weights(), axis=1)
     good = converged & regular & (jump <= min(tol.max_step, GUARD))
     out[off[good]] = Qa[good]
