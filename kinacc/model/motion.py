@@ -160,7 +160,7 @@ class DirectionTarget:
         jets = [c.jet(t) for c in self.vector]
         d, d_d, d_dd = (np.stack([j[k] for j in jets], axis=-1) for k in range(3))
         n = np.linalg.norm(d, axis=-1)
-        bad = np.flatnonzero(~(n > 1e-12 * np.max(np.abs(d), axis=-1, initial=0.0)) | (n == 0))
+        bad = np.flatnonzero(~(n > 0.0))
         if bad.size:
             raise AnalysisError("the tool direction vector is zero here: it gives no direction",
                                 t=float(np.asarray(t).reshape(-1)[bad[0]]))
