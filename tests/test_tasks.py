@@ -297,9 +297,55 @@ def test_partial_tasks_are_batched_as_the_per_sample_continuation(tmp_path, text
     assert np.max(np.abs(per_sample - batched) / weights) <= 1e-9
 
 
+# --- a pan-tilt head in the pairs form: the tool axis drawn along x by 'rotation' ---------
+PAN_TILT = """name: pan-tilt head
+units: {length: mm, angle: deg}
+fixed: ground
+pairs:
+  - {name: pan,  type: R, joins: [ground, yoke], axis: [0, 0, 1], point: [0, 0, 0]}
+  - {name: tilt, type: R, joins: [yoke, head],   axis: [0, 1, 0], point: [0, 0, 200]}
+end_effector: {link: head, point: [0, 0, 200], rotation: {axis: [0, 1, 0], angle: 90}}
+motion:
+  time: {start: 0, stop: 2*pi, intervals: 90}
+  end_effector:           # the point where the axes meet stays put: only the direction counts
+    position: [0, 0, 200]
+    direction: [1, 0.5*sin(t), -0.3 + 0.2*cos(t)]
+"""
+
+
+def pan_tilt(t):
+    """Closed form: the tool axis, drawn along x, is ``RotZ(α) RotY(β) x = (cα cβ, sα cβ,
+    −sβ)``, so ``α = atan2(d_y, d_x)`` and ``β = atan2(−d_z, hypot(d_x, d_y))``."""
+    t = np.asarray(t, dtype=float)
+    dx, dy, dz = np.ones_like(t), 0.5 * np.sin(t), -0.3 + 0.2 * np.cos(t)
+    return np.stack([np.arctan2(dy, dx), np.arctan2(-dz, np.hypot(dx, dy))], -1)
+
+
+def test_pan_tilt_head_points_its_rotated_tool_axis(tmp_path):
+    linkage, motion = kinacc.load(write(tmp_path, PAN_TILT))
+    assert np.allclose(linkage.tool[:3, 2], [1, 0, 0], atol=1e-15)     # 'rotation' turned z to x
+    assert np.array_equal(linkage.tool[:3, 3], [0, 0, 200])
+    result = kinacc.analyse(linkage, motion)
+    assert np.max(np.abs(result.q - pan_tilt(result.t))) <= 1e-10
+    qd, qdd = derivatives(pan_tilt, result.t, 1e-3)
+    assert relative(result.qd, qd) <= 1e-8
+    assert relative(result.qdd, qdd) <= 1e-8
+
+
+def test_a_pose_outside_the_workspace_of_a_parallel_mechanism_is_an_analysis_error(tmp_path):
+    text = (linkage_dir() / "planar-3rpr.yaml").read_text().replace(
+        "position: [30*sin(t), 20*sin(2*t), 0]", "position: [30*sin(t), 20*sin(2*t), 50]")
+    result = CliRunner().invoke(main, ["solve", write(tmp_path, text)])
+    assert result.exit_code == 1, result.output
+    message = result.output.strip()
+    assert len(message.splitlines()) == 1
+    assert message.startswith("kinacc: error: at t = 0 s: cannot assemble the linkage with the "
+                              "end-effector at its prescribed start")
+
+
 # --- kinacc check and the CLI on the new cases ---------------------------------------------
-@pytest.mark.parametrize("text", [ARM_3R, FIVE_BAR, FIVE_AXIS, None],
-                         ids=["3r-position", "five-bar-path", "five-axis", "planar-3rpr"])
+@pytest.mark.parametrize("text", [ARM_3R, FIVE_BAR, FIVE_AXIS, PAN_TILT, None],
+                         ids=["3r-position", "five-bar-path", "five-axis", "pan-tilt", "planar-3rpr"])
 def test_check_passes_on_the_task_cases(tmp_path, text):
     path = str(linkage_dir() / "planar-3rpr.yaml") if text is None else write(tmp_path, text)
     result = CliRunner().invoke(main, ["check", path])

@@ -379,8 +379,9 @@ def unassembled(problem: Problem, prescribed: Prescribed, guess, error: Analysis
             check_task(problem, motion, tol, configurations=assemblies)
         inputs = (f" with inputs {_input_values(problem, prescribed)}" if problem.known else "")
         raise AnalysisError(f"cannot assemble the linkage{inputs} with the end-effector at its "
-                            "prescribed start: the loops do not close there (outside the "
-                            "workspace?)", t=t)
+                            "prescribed start: no configuration found closes every loop with "
+                            "the end-effector there (outside the workspace, or a task the "
+                            "linkage cannot follow?)", t=t)
     assemblies = free_assemblies(problem, prescribed, guess, tol)
     if not assemblies:
         raise AnalysisError("cannot assemble the linkage: its loops do not close in any "
