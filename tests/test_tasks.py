@@ -144,6 +144,24 @@ def test_planar_3rpr_leg_lengths_follow_the_closed_form_along_the_whole_motion()
     assert relative(result.qdd[:, index], accel) <= 1e-8
     # every loop closes and the platform follows the pose (the solver's own residual, tight)
     assert np.max(result.residual) <= 1e-11
+    # the base pairs turn with the legs: A_i = angle of d_i from its drawn angle
+    base = [linkage.pair_index(f"A{i}") for i in (1, 2, 3)]
+    assert np.max(np.abs(result.q[:, base] - leg_turns(result.t))) <= 1e-10
+    qd, qdd = derivatives(leg_turns, result.t, 1e-3)
+    assert relative(result.qd[:, base], qd) <= 1e-8
+    assert relative(result.qdd[:, base], qdd) <= 1e-8
+
+
+def leg_turns(t):
+    """Each leg's turn from the drawing: ``atan2`` of ``d_i = p + R b_i − a_i`` minus its
+    drawn angle (small here: no wrapping), (N, 3)."""
+    p, _, _, phi, _, _ = platform_motion(np.asarray(t, dtype=float))
+    c, s = np.cos(phi), np.sin(phi)
+    out = []
+    for a, b in zip(BASE, PLATFORM):
+        d = p + np.stack([c * b[0] - s * b[1], s * b[0] + c * b[1]], -1) - a
+        out.append(np.arctan2(d[:, 1], d[:, 0]) - math.atan2(b[1] - a[1], b[0] - a[0]))
+    return np.stack(out, -1)
 
 
 def _batched_and_per_sample(linkage, motion, intervals):

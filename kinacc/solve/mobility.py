@@ -1,4 +1,5 @@
-"""Mobility: how many inputs a closed linkage needs, from the rank of its loop equations.
+"""Mobility: how many inputs a closed linkage needs, from the rank of its loop equations (and,
+with an end-effector task, whether the task and the inputs determine every pair: :func:`check_task`).
 
 At an assembled configuration the loop equations ``Σ σ ω $ = 0`` of all loops, stacked, form
 ``J ω = 0`` with ``J`` of shape (6m, n) over all n pairs (``theory.md``, closed loops). The
@@ -352,9 +353,10 @@ def check_mobility(problem: Problem, q, prescribed: Prescribed, motion=None, gue
         _check_generic(problem, prescribed, Js, rank, rank_u, motion, tol)
     S = np.linalg.svd(Js[0][:, list(problem.unknown)], compute_uv=False)
     condition = S[0] / S[-1] if S[-1] > 0 else math.inf
+    given = (f"inputs {_input_values(problem, prescribed)}" if problem.known or problem.task is None
+             else "the end-effector task")
     raise AnalysisError(f"the start is a singular configuration (cond(J) = {condition:.3g}) with "
-                        f"inputs {_input_values(problem, prescribed)}; start the motion elsewhere",
-                        t=float(prescribed.t[0]))
+                        f"{given}; start the motion elsewhere", t=float(prescribed.t[0]))
 
 
 def unassembled(problem: Problem, prescribed: Prescribed, guess, error: AnalysisError,
