@@ -25,13 +25,17 @@ from kinacc.model.motion import DirectionTarget, Scaled
 from tests.conftest import FANUC_DH_ROWS, write
 
 #: Central differences of order 8: offsets k = ±1…±4 and their weights for f′ and f″ (h = 1).
+#: At H = 0.01 s (the motions' frequencies are at most 2 rad/s) the truncation, ~(2H)⁸/630 of
+#: the derivative, is below 1e-16 relative, and the rounding, ~6 ε |f| / H² for f″, about 1e-11
+#: of a leg length's acceleration: both far below the tolerances (1e-8).
+H = 1e-2
 D1 = {1: 4 / 5, 2: -1 / 5, 3: 4 / 105, 4: -1 / 280}
 D2 = {0: -205 / 72, 1: 8 / 5, 2: -1 / 5, 3: 8 / 315, 4: -1 / 560}
 
 
 def derivatives(f, t, h):
     """f′(t) and f″(t) of a function of an array of instants (each row an instant), by the
-    8th-order central stencils (truncation ~h⁸, negligible at h = 1e-3)."""
+    8th-order central stencils (:data:`H`)."""
     offsets = np.arange(-4, 5)
     values = f((t[:, None] + offsets[None, :] * h).ravel()).reshape(len(t), 9, -1)
     d1 = sum(w * (values[:, 4 + k] - values[:, 4 - k]) for k, w in D1.items()) / h
@@ -90,7 +94,7 @@ def test_3r_positioning_arm_follows_its_closed_form_inverse(tmp_path):
     result = kinacc.analyse(linkage, motion)
     t = result.t
     assert np.max(np.abs(result.q - inverse_3r(t))) <= 1e-9 * math.pi
-    qd, qdd = derivatives(inverse_3r, t, 1e-3)
+    qd, qdd = derivatives(inverse_3r, t, H)
     assert relative(result.qd, qd) <= 1e-8
     assert relative(result.qdd, qdd) <= 1e-8
     # the tool point reached, by the arm's own closed-form forward kinematics
@@ -147,7 +151,7 @@ def test_planar_3rpr_leg_lengths_follow_the_closed_form_along_the_whole_motion()
     # the base pairs turn with the legs: A_i = angle of d_i from its drawn angle
     base = [linkage.pair_index(f"A{i}") for i in (1, 2, 3)]
     assert np.max(np.abs(result.q[:, base] - leg_turns(result.t))) <= 1e-10
-    qd, qdd = derivatives(leg_turns, result.t, 1e-3)
+    qd, qdd = derivatives(leg_turns, result.t, H)
     assert relative(result.qd[:, base], qd) <= 1e-8
     assert relative(result.qdd[:, base], qdd) <= 1e-8
 
@@ -227,7 +231,7 @@ def test_five_bar_coupler_path_follows_the_closed_form(tmp_path):
     result = kinacc.analyse(linkage, motion)
     cranks = [linkage.pair_index("O1"), linkage.pair_index("O2")]
     assert np.max(np.abs(result.q[:, cranks] - five_bar_cranks(result.t))) <= 1e-9
-    qd, qdd = derivatives(five_bar_cranks, result.t, 1e-3)
+    qd, qdd = derivatives(five_bar_cranks, result.t, H)
     assert relative(result.qd[:, cranks], qd) <= 1e-8
     assert relative(result.qdd[:, cranks], qdd) <= 1e-8
 
@@ -279,11 +283,10 @@ def test_five_axis_task_points_the_tool_axis_and_its_rates_are_the_derivatives(t
     # rates (the positions' second differences would be limited by Newton's 1e-12 residual
     # over h²), at 12 instants
     at = t[3:-3:7]
-    h = 1e-3
     qd, _ = derivatives(lambda instants: kinacc.analyse(linkage, motion, at=list(instants)).q,
-                        at, h)
+                        at, H)
     qdd, _ = derivatives(lambda instants: kinacc.analyse(linkage, motion, at=list(instants)).qd,
-                         at, h)
+                         at, H)
     here = kinacc.analyse(linkage, motion, at=list(at))
     assert relative(here.qd, qd) <= 1e-8
     assert relative(here.qdd, qdd) <= 1e-8
@@ -300,7 +303,7 @@ def test_direction_target_derivatives_are_those_of_the_normalised_vector():
 
     z, z_d, z_dd = target.evaluate(t)
     assert np.max(np.abs(np.linalg.norm(z, axis=-1) - 1)) <= 1e-15
-    fd1, fd2 = derivatives(unit, t, 1e-3)
+    fd1, fd2 = derivatives(unit, t, H)
     assert relative(z_d, fd1) <= 1e-10
     assert relative(z_dd, fd2) <= 1e-8
 
@@ -345,7 +348,7 @@ def test_pan_tilt_head_points_its_rotated_tool_axis(tmp_path):
     assert np.array_equal(linkage.tool[:3, 3], [0, 0, 200])
     result = kinacc.analyse(linkage, motion)
     assert np.max(np.abs(result.q - pan_tilt(result.t))) <= 1e-10
-    qd, qdd = derivatives(pan_tilt, result.t, 1e-3)
+    qd, qdd = derivatives(pan_tilt, result.t, H)
     assert relative(result.qd, qd) <= 1e-8
     assert relative(result.qdd, qdd) <= 1e-8
 
@@ -466,3 +469,70 @@ def test_a_zero_tool_direction_is_an_analysis_error_at_its_instant(tmp_path):
     result = CliRunner().invoke(main, ["solve", write(tmp_path, text)])
     assert result.exit_code == 1, result.output
     assert "the tool direction vector is zero" in result.output
+
+
+# --- a spatial parallel mechanism of R and P pairs: the Stewart–Gough of issue 15 ----------
+# Each U pair is written as two R pairs and each S pair as three (axes x, y, z through the
+# centre), so the loops + pose machinery is checked in space, independently of S/U pairs.
+SG_BASE = [500 * np.array([math.cos(math.radians(a)), math.sin(math.radians(a)), 0.0])
+           for a in (-15, 15, 105, 135, 225, 255)]
+SG_PLATFORM = [300 * np.array([math.cos(math.radians(a)), math.sin(math.radians(a)), 0.0])
+               for a in (-45, 45, 75, 165, 195, 285)]
+SG_HEIGHT = 600.0
+
+
+def _vector(v) -> str:
+    return "[" + ", ".join(f"{x:.17g}" for x in v) + "]"
+
+
+def stewart_gough_rr() -> str:
+    """The linkage file: the platform drawn at (0, 0, 600), unrotated; legs U (two R pairs
+    across the leg) – P (the leg length) – S (three R pairs)."""
+    lines = ["name: Stewart-Gough of R and P pairs", "units: {length: mm, angle: rad}",
+             "fixed: ground", "pairs:"]
+    for i, (a, b) in enumerate(zip(SG_BASE, SG_PLATFORM), 1):
+        b = b + [0, 0, SG_HEIGHT]
+        u = (b - a) / np.linalg.norm(b - a)
+        e1 = np.cross(u, [0, 0, 1.0])
+        e1 /= np.linalg.norm(e1)
+        e2 = np.cross(u, e1)
+        chain = [("R", f"U{i}a", "ground", f"cross{i}", e1, a),
+                 ("R", f"U{i}b", f"cross{i}", f"cylinder{i}", e2, a),
+                 ("P", f"leg{i}", f"cylinder{i}", f"rod{i}", u, a),
+                 ("R", f"S{i}x", f"rod{i}", f"ball{i}x", [1, 0, 0], b),
+                 ("R", f"S{i}y", f"ball{i}x", f"ball{i}y", [0, 1, 0], b),
+                 ("R", f"S{i}z", f"ball{i}y", "platform", [0, 0, 1], b)]
+        for kind, name, parent, child, axis, point in chain:
+            extra = f", position: {np.linalg.norm(b - a):.17g}" if kind == "P" else ""
+            lines.append(f"  - {{name: {name}, type: {kind}, joins: [{parent}, {child}], "
+                         f"axis: {_vector(axis)}, point: {_vector(point)}{extra}}}")
+    lines += [f"end_effector: {{link: platform, point: [0, 0, {SG_HEIGHT:g}]}}",
+              "motion:", "  time: {start: 0, stop: 2*pi, intervals: 360}", "  end_effector:",
+              "    position: [20*sin(t), 30*sin(2*t), 600 + 40*sin(1.5*t)]",
+              "    orientation: {rpy: [0.1*sin(t), 0.08*cos(t), 0.15*sin(t/2)]}"]
+    return "\n".join(lines) + "\n"
+
+
+def stewart_gough_legs(t):
+    """``l_i = |p + R b_i − a_i|``, ``R = RotZ(yaw) RotY(pitch) RotX(roll)``, (N, 6)."""
+    t = np.asarray(t, dtype=float)
+    p = np.stack([20 * np.sin(t), 30 * np.sin(2 * t), 600 + 40 * np.sin(1.5 * t)], -1)
+    roll, pitch, yaw = 0.1 * np.sin(t), 0.08 * np.cos(t), 0.15 * np.sin(t / 2)
+    cr, sr, cp, sp, cy, sy = (np.cos(roll), np.sin(roll), np.cos(pitch), np.sin(pitch),
+                              np.cos(yaw), np.sin(yaw))
+    R = np.stack([np.stack([cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr], -1),
+                  np.stack([sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr], -1),
+                  np.stack([-sp, cp * sr, cp * cr], -1)], -2)
+    return np.stack([np.linalg.norm(p + R @ b - a, axis=-1)
+                     for a, b in zip(SG_BASE, SG_PLATFORM)], -1)
+
+
+def test_spatial_stewart_gough_of_r_and_p_pairs_follows_the_leg_closed_form(tmp_path):
+    linkage, motion = kinacc.load(write(tmp_path, stewart_gough_rr()))
+    assert len(linkage.pairs) == 36 and len(linkage.loops) == 5    # mobility 36 − 30 = 6
+    result = kinacc.analyse(linkage, motion)
+    legs_at = [linkage.pair_index(f"leg{i}") for i in range(1, 7)]
+    assert relative(result.q[:, legs_at], stewart_gough_legs(result.t)) <= 1e-8
+    rate, accel = derivatives(stewart_gough_legs, result.t, H)
+    assert relative(result.qd[:, legs_at], rate) <= 1e-8
+    assert relative(result.qdd[:, legs_at], accel) <= 1e-8
