@@ -365,9 +365,12 @@ def test_a_pose_outside_the_workspace_of_a_parallel_mechanism_is_an_analysis_err
 
 
 # --- kinacc check and the CLI on the new cases ---------------------------------------------
-@pytest.mark.parametrize("text", [ARM_3R, FIVE_BAR, FIVE_AXIS, PAN_TILT, None],
-                         ids=["3r-position", "five-bar-path", "five-axis", "pan-tilt", "planar-3rpr"])
+@pytest.mark.parametrize("text", [ARM_3R, FIVE_BAR, FIVE_AXIS, PAN_TILT, "stewart-gough", None],
+                         ids=["3r-position", "five-bar-path", "five-axis", "pan-tilt",
+                              "stewart-gough-of-r-and-p", "planar-3rpr"])
 def test_check_passes_on_the_task_cases(tmp_path, text):
+    if text == "stewart-gough":
+        text = stewart_gough_rr()              # defined below, with its closed-form test
     path = str(linkage_dir() / "planar-3rpr.yaml") if text is None else write(tmp_path, text)
     result = CliRunner().invoke(main, ["check", path])
     assert result.exit_code == 0, result.output
