@@ -121,7 +121,7 @@ class Result:
 
     @cached_property
     def condition(self) -> np.ndarray:
-        return self.problem.conditions(self.screws)
+        return self.problem.conditions(self.screws, self.problem.task_frame(self.q))
 
     @cached_property
     def residual(self) -> np.ndarray:
@@ -179,12 +179,13 @@ def from_document(root, given=None, urdf: str | None = None):
 def problem_for(linkage: Linkage, motion: Motion) -> Problem:
     """The equations that ``motion`` poses for ``linkage``, with its idle freedoms held
     (:mod:`kinacc.solve.idle`: the problem's linkage then has the holding joints' charts)."""
+    task = motion.pose.task if motion.pose is not None else False
     if linkage.joints:
         from .solve.idle import idle_freedoms
 
         linkage, idle = idle_freedoms(linkage)
-        return Problem.build(linkage, motion.inputs.keys(), motion.pose is not None, idle)
-    return Problem.build(linkage, motion.inputs.keys(), motion.pose is not None)
+        return Problem.build(linkage, motion.inputs.keys(), task, idle)
+    return Problem.build(linkage, motion.inputs.keys(), task)
 
 
 def start_configuration(problem: Problem, branch: Branch, prescribed_start, tol=DEFAULT):
@@ -606,7 +607,8 @@ def rates(problem: Problem, motion: Motion, t, Q, tol: Tolerances = DEFAULT) -> 
         joints = movable(linkage, problem.held)
         if joints:   # S joints' rates in charts centred at each instant (never singular)
             screws = local_screws(linkage, link_poses(linkage, Q), screws, joints)
-    J = problem.jacobian(screws)
+    frame = problem.task_frame(Q)
+    J = problem.jacobian(screws, frame)
     known, unknown = list(problem.known), list(problem.unknown)
 
     def driven_terms(rates):     # J_in ω_in (or J_in α_in), moved to the right-hand side
@@ -621,7 +623,7 @@ def rates(problem: Problem, motion: Motion, t, Q, tol: Tolerances = DEFAULT) -> 
 
     qdd = np.zeros_like(Q)
     qdd[:, known] = prescribed.qdd
-    rhs = prescribed.A - problem.lie_screws(screws, qd) - driven_terms(prescribed.qdd)
+    rhs = prescribed.A - problem.lie_screws(screws, qd, frame) - driven_terms(prescribed.qdd)
     rate = np.max(np.abs(qd) / problem.column_weights(), axis=-1, initial=0.0)   # Ω, rad/s
     acceleration = system.solve(rhs, what="acceleration", times=t, floor=rate ** 2)
     qdd[:, unknown] = acceleration.x

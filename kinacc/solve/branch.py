@@ -76,7 +76,8 @@ def _search(problem: Problem, prescribed: Prescribed, tol: Tolerances,
         q = Q[converged]
         from .chart import chart_screws    # S joints: judged in charts centred at each solution
 
-        condition = problem.conditions(chart_screws(problem, q, pair_screws(linkage, pair_axes(linkage, q))))
+        screws = chart_screws(problem, q, pair_screws(linkage, pair_axes(linkage, q)))
+        condition = problem.conditions(screws, problem.task_frame(q))
         for row, c in zip(wrap(problem, q), condition):
             if not c <= tol.condition:
                 continue
@@ -119,7 +120,7 @@ def newton_from(problem: Problem, Q, rows: Prescribed, tol: Tolerances = DEFAULT
         active, q, error = active[going], q[going], error[going]
         if iteration == iterations or not active.size or not u:
             break
-        J = problem.jacobian(pair_screws(linkage, pair_axes(linkage, q)))
+        J = problem.jacobian(pair_screws(linkage, pair_axes(linkage, q)), problem.task_frame(q))
         A = problem.weighted_unknown(J)
         dx = (np.linalg.pinv(A) @ error[..., None])[..., 0]
         size = np.max(np.abs(dx), axis=-1)
