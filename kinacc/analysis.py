@@ -508,7 +508,8 @@ def _follow_in_chunks(problem, motion, times, branch, tol, chunk, progress=None)
     return Q
 
 
-#: Windows of :func:`_follow_charted`: the first one's intervals.
+#: Windows of :func:`_follow_charted`: the shortest after a re-charting (a window then spans
+#: twice the intervals the last one needed, at least this many; the first spans the grid).
 FIRST_WINDOW = 16
 
 
@@ -516,8 +517,9 @@ def _follow_charted(problem, motion, times, branch, tol, progress=None):
     """:func:`kinacc.solve.batch.follow` along ``times`` for a linkage with S joints, in
     windows (:mod:`kinacc.solve.chart`): each window is followed in charts centred at its
     first sample and ends where a joint's middle angle passes ``chart.RECHART``; its
-    solutions are stored in the file's charts. A window grows while it needs no re-charting
-    and shrinks where it fails (a real failure is then raised by the per-sample path of a
+    solutions are stored in the file's charts. The first window spans the grid (one batched
+    continuation, as for a linkage without S joints, where no joint turns that far); after a
+    re-charting a window spans twice what the last one used, and it shrinks where it fails (a real failure is then raised by the per-sample path of a
     window of two samples, at its instant)."""
     from .solve.chart import RECHART, movable, recharted, to_chart
 
@@ -527,7 +529,7 @@ def _follow_charted(problem, motion, times, branch, tol, progress=None):
     N = len(times)
     Q = np.empty((N, len(linkage.pairs)))
     Q[0] = checked_start(problem, motion, branch, prescribe(problem, motion, times[:1]), tol)
-    j, window = 0, FIRST_WINDOW
+    j, window = 0, CHUNK
     while j < N - 1:
         local, q_local = recharted(linkage, Q[j], joints)
         here = problem.with_linkage(local)

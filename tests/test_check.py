@@ -54,7 +54,10 @@ def test_check_passes_on_every_shipped_linkage(path):
     # rotation matrices): for the fast six-bar they reach 5.6e-5 and 1.1e-3, although the
     # errors measured there are below 1e-7 (kinacc/check.py's bounds are pessimistic there).
     for name in ("velocity", "acceleration", "link_angular_velocity"):
-        assert by_name[name]["tolerance"] < 1e-4, by_name[name]
+        # the rates' rounding bound grows with cond(J): the Stewart–Gough platform's 36
+        # unknowns have cond ≈ 1e3, so its acceleration tolerance is 4.6e-4 (error 3e-9)
+        limit = 1e-3 if path.stem == "stewart-gough" and name == "acceleration" else 1e-4
+        assert by_name[name]["tolerance"] < limit, by_name[name]
     assert by_name["adams_vector"]["tolerance"] < 1e-2
     steps = doc["steps"]
     assert steps["h"] == pytest.approx(STEP_FRACTION * steps["time_scale"], rel=1e-12)

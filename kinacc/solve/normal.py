@@ -21,6 +21,13 @@ from __future__ import annotations
 import numpy as np
 
 
+#: Above this many unknowns the factor is LAPACK's (``numpy.linalg.cholesky`` over the stack,
+#: then ``L⁻¹``): the entry-by-entry form costs ~u³/6 numpy calls, ~8 ms a factorisation at
+#: u = 36 (a Stewart–Gough platform's component pairs), where LAPACK's loop in C takes
+#: ~0.1 ms for a stack of a few hundred.
+LAPACK_ABOVE = 10
+
+
 class Cholesky:
     """``M = L Lᵀ`` for a stack ``M`` (N, u, u) of symmetric positive definite matrices.
 
@@ -34,6 +41,10 @@ class Cholesky:
         M = np.asarray(M, dtype=float)
         self.N, self.u = M.shape[0], M.shape[1]
         self.norm_M = np.sqrt(np.einsum("nij,nij->n", M, M))
+        self.inverse = None
+        if self.u > LAPACK_ABOVE:
+            self._factor_lapack(M)
+            return
         entries = np.ascontiguousarray(np.moveaxis(M, 0, -1))      # (u, u, N)
         u = self.u
         L = [[None] * u for _ in range(u)]
@@ -58,8 +69,31 @@ class Cholesky:
         self.inverse_diagonal = inverse_diagonal
         self.failed = failed
 
+    def _factor_lapack(self, M):
+        """``L`` by LAPACK over the stack and its inverse ``X = L⁻¹`` (N, u, u); a matrix that
+        is not positive definite (or not finite) is marked failed and its ``X`` is NaN."""
+        finite = np.isfinite(M).all(axis=(1, 2))
+        eye = np.eye(self.u)
+        stack = np.where(finite[:, None, None], M, eye)
+        failed = ~finite
+        try:
+            L = np.linalg.cholesky(stack)
+        except np.linalg.LinAlgError:      # some matrix is not positive definite: one by one
+            L = np.empty_like(stack)
+            for k in range(self.N):
+                try:
+                    L[k] = np.linalg.cholesky(stack[k])
+                except np.linalg.LinAlgError:
+                    L[k], failed[k] = eye, True
+        X = np.linalg.inv(L)
+        X[failed] = np.nan
+        self.inverse, self.failed = X, failed
+
     def solve(self, c):
         """``M⁻¹ c`` for right-hand sides ``c`` (N, u): ``L y = c``, then ``Lᵀ x = y``."""
+        if self.inverse is not None:
+            X = self.inverse
+            return np.einsum("nji,nj->ni", X, np.einsum("nij,nj->ni", X, c))
         L, d, u = self.L, self.inverse_diagonal, self.u
         y = [None] * u
         with np.errstate(all="ignore"):
@@ -79,6 +113,9 @@ class Cholesky:
     def bound(self):
         """κ = ‖M‖_F^½ ‖L⁻¹‖_F, shape (N,): cond₂(A) ≤ κ ≤ u cond₂(A) for ``M = AᵀA``
         (module docstring); NaN where the factorisation failed."""
+        if self.inverse is not None:
+            X = self.inverse
+            return np.sqrt(self.norm_M) * np.sqrt(np.einsum("nij,nij->n", X, X))
         L, d, u = self.L, self.inverse_diagonal, self.u
         X = [[None] * u for _ in range(u)]        # L⁻¹, lower triangular
         total = np.zeros(self.N)

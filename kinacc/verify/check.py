@@ -361,8 +361,8 @@ def accuracy(grid_residual: float, stencil: Result, problem) -> dict:
       ``r / σ_min`` of the weighted Jacobian of the unknown pairs;
     * rates: ``ε_v = S_v · cond · (ε_q + eps)`` — the rates depend on the configuration through
       the screws (relative sensitivity ~1 per radian) and the solve amplifies by cond(J);
-    * rotation matrices: ``ε_R = n ε_q + eps`` — each of the n pairs of a chain moves a link's
-      orientation by its own error.
+    * rotation matrices: ``ε_R = n ε_q + eps`` — each of the n pairs on a link's path from
+      the fixed link (the longest such path) moves its orientation by its own error.
 
     Returns
     -------
@@ -382,7 +382,7 @@ def accuracy(grid_residual: float, stencil: Result, problem) -> dict:
     S_v = float(np.max(np.abs(stencil.qd / weights), initial=0.0))
     cond = float(np.max(stencil.condition, initial=1.0))
     return {"q": eps_q, "v": S_v * cond * (eps_q + EPS),
-            "R": len(problem.linkage.pairs) * eps_q + EPS}
+            "R": max(len(path) for path in problem.linkage.paths.values()) * eps_q + EPS}
 
 
 def fd_bounds(steps: Steps, order: int, noise: float, largest: float):
