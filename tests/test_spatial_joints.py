@@ -21,6 +21,7 @@ import pytest
 from click.testing import CliRunner
 
 import kinacc
+import kinacc.input.catalog
 from kinacc.analysis import analyse, parent_paths
 from kinacc.cli import main
 from kinacc.derive.joints import joint_motion, reported
@@ -38,15 +39,16 @@ A_CRANK, B_COUPLER, C_ROCKER = 40.0, 150.0, 80.0
 D = np.array([-60.0, 120.0, 70.0])
 
 
-def rssr_closed_form(theta, theta_dot):
+def rssr_closed_form(theta, theta_dot, b=B_COUPLER, b_dot=0.0, b_ddot=0.0):
     """Rocker angle φ (from −y about x), rate and acceleration for crank angle θ at constant
-    rate: P cos φ + Q sin φ + R = 0 solved as a quadratic in tan(φ/2), derivatives by implicit
-    differentiation of F(θ, φ) = 0."""
+    rate (and coupler length b(t)): P cos φ + Q sin φ + R = 0 solved as a quadratic in
+    tan(φ/2), derivatives by implicit differentiation of F(θ, φ, b) = 0 (F_b = −2b,
+    F_bb = −2, no mixed b terms)."""
     a, c = A_CRANK, C_ROCKER
     P = -2 * c * (D[1] - a * np.sin(theta))
     Q = -2 * c * D[2] * np.ones_like(theta)
     R = (D[0] - a * np.cos(theta)) ** 2 + (D[1] - a * np.sin(theta)) ** 2 + D[2] ** 2 \
-        + c ** 2 - B_COUPLER ** 2
+        + c ** 2 - b ** 2
     phi = 2 * np.arctan((-Q + np.sqrt(P ** 2 + Q ** 2 - R ** 2)) / (R - P))
     dP, ddP = 2 * c * a * np.cos(theta), -2 * c * a * np.sin(theta)
     dR = 2 * a * (D[0] * np.sin(theta) - D[1] * np.cos(theta))
@@ -56,8 +58,9 @@ def rssr_closed_form(theta, theta_dot):
     F_tt = ddP * np.cos(phi) + ddR
     F_tp = -dP * np.sin(phi)
     F_pp = -P * np.cos(phi) - Q * np.sin(phi)
-    phi_dot = -F_t * theta_dot / F_p
-    phi_ddot = -(F_tt * theta_dot ** 2 + 2 * F_tp * theta_dot * phi_dot + F_pp * phi_dot ** 2) / F_p
+    phi_dot = -(F_t * theta_dot - 2 * b * b_dot) / F_p
+    phi_ddot = -(F_tt * theta_dot ** 2 + 2 * F_tp * theta_dot * phi_dot + F_pp * phi_dot ** 2
+                 - 2 * b_dot ** 2 - 2 * b * b_ddot) / F_p
     return phi, phi_dot, phi_ddot
 
 
@@ -91,7 +94,7 @@ def test_rssr_idle_spin_is_reported_and_held_not_asked_for():
     code, out, _ = run_cli(["solve", "rssr", "--at", "0.25", "--format", "json"])
     assert code == 0
     document = json.loads(out)
-    assert document["idle_freedoms"] == [{"link": "coupler", "about": ["A", "B"], "held": "B~z"}]
+    assert document["idle_freedoms"] == [{"links": ["coupler"], "about": ["A", "B"], "held": "B~z"}]
     joints = {j["name"]: j for j in document["samples"][0]["joints"]}
     assert [j["name"] for j in document["samples"][0]["joints"]] == ["O2", "A", "B", "O4"]
     assert joints["A"]["type"] == "S"
@@ -356,3 +359,32 @@ def test_a_motion_that_starts_at_the_charts_gimbal_lock(tmp_path):
     assert solution["condition_number"] < 10
     code, out, err = run_cli(["check", path])
     assert code == 0, out + err
+
+
+def test_an_idle_spin_of_a_chain_s_p_s(tmp_path):
+    """The RSSR with a telescopic coupler (a P pair along A–B, driven): the chain coupler1,
+    coupler2 spins idly about A–B — found and held, not asked for. The rocker follows the
+    closed form with the coupler length b(t) = 150 + 5 sin 2πt, to 1e-10."""
+    text = open(kinacc.input.catalog.resolve("rssr"), encoding="utf-8").read()
+    text = text.replace("[ground, crank, coupler, rocker]", "[ground, crank, coupler1, coupler2, rocker]")
+    text = text.replace("joins: [crank, coupler]", "joins: [crank, coupler1]")
+    text = text.replace("  - {name: B,  type: S, joins: [coupler, rocker],", """  - {name: slide, type: P, joins: [coupler1, coupler2],
+     axis: [-60 - crank, 120 - rocker*cos(phi0), 70 - rocker*sin(phi0)], position: coupler}
+  - {name: B,  type: S, joins: [coupler2, rocker],""")
+    text = text.replace("inputs: {O2: 360*t}", "inputs: {O2: 360*t, slide: 150 + 5*sin(2*pi*t)}")
+    path = write(tmp_path, text, "telescopic.yaml")
+    linkage, motion = kinacc.load(path)
+    result = analyse(linkage, motion)
+    assert [f.links for f in result.problem.idle] == [("coupler1", "coupler2")]
+    t = result.t
+    b = 150 + 5 * np.sin(2 * np.pi * t)
+    b_dot, b_ddot = 10 * np.pi * np.cos(2 * np.pi * t), -20 * np.pi ** 2 * np.sin(2 * np.pi * t)
+    O2, O4 = linkage.pair_index("O2"), linkage.pair_index("O4")
+    phi, phi_dot, phi_ddot = rssr_closed_form(result.q[:, O2], result.qd[:, O2], b, b_dot, b_ddot)
+    phi0 = rssr_closed_form(np.zeros(1), np.zeros(1))[0][0]
+    assert np.max(np.abs(np.angle(np.exp(1j * (result.q[:, O4] + phi0 - phi))))) < 1e-10
+    assert np.max(np.abs(result.qd[:, O4] - phi_dot)) < 1e-10 * np.max(np.abs(phi_dot))
+    assert np.max(np.abs(result.qdd[:, O4] - phi_ddot)) < 1e-10 * np.max(np.abs(phi_ddot))
+    code, out, err = run_cli(["solve", path, "--at", "0.3"])
+    assert code == 0, err
+    assert "1 idle freedom: coupler1, coupler2: spin about A–B" in out

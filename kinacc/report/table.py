@@ -455,7 +455,7 @@ def branch_table(listing: dict):
                + "► marks the branch the file follows."
                + (f" {listing['note']}" if listing.get("note") else ""))
     if listing.get("idle_freedoms"):
-        caption += (f" Idle: {', '.join(f['link'] + ' spin about ' + '–'.join(f['about']) for f in listing['idle_freedoms'])}"
+        caption += (f" Idle: {'; '.join(', '.join(f['links']) + ' spin about ' + '–'.join(f['about']) for f in listing['idle_freedoms'])}"
                     " (held; solutions that differ only by it are one).")
     title = f"{listing['linkage']} — solutions at t = {listing['t']:.6g} s (angles in rad)"
     table = Table(title=title, title_justify="left", caption=caption, caption_justify="left",

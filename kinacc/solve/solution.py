@@ -82,7 +82,7 @@ def pose_distance(problem: Problem, a, b) -> float:
 
     linkage = problem.linkage
     poses = link_poses(linkage, np.stack([np.asarray(a, dtype=float), np.asarray(b, dtype=float)]))
-    idle = {f.link for f in problem.idle}
+    idle = {link for f in problem.idle for link in f.links}
     largest = 0.0
     for link in linkage.real_links:
         A, B = poses[link][0], poses[link][1]
