@@ -388,3 +388,28 @@ def test_an_idle_spin_of_a_chain_s_p_s(tmp_path):
     code, out, err = run_cli(["solve", path, "--at", "0.3"])
     assert code == 0, err
     assert "1 idle freedom: coupler1, coupler2: spin about A–B" in out
+
+
+@pytest.mark.parametrize("inputs, message", [
+    ("{ball: 90*t}", "'ball' is a spherical (S) pair: its rotation has 3 freedoms, so it cannot be driven"),
+    ("{ball~z: 90*t}", "no pair named 'ball~z'"),
+    ("{hinge: 90*t}\n  branch: {near: [0, 0, 0, 0]}", "give 'near' by name"),
+])
+def test_joints_cannot_be_driven_by_name_or_component(tmp_path, inputs, message):
+    text = BALL_THROUGH_LOCK.replace("inputs: {hinge: 180*t**2}", f"inputs: {inputs}")
+    code, _, err = run_cli(["solve", write(tmp_path, text, "b.yaml")])
+    assert code == 2 and message in err and len(err.strip().splitlines()) == 1, err
+
+
+def test_a_driven_pair_after_a_joint_is_marked_as_the_input(tmp_path):
+    """The report's rows are not the solver's pairs: the input mark follows the names."""
+    path = write(tmp_path, BALL_THROUGH_LOCK.replace(
+        """  - {name: hinge, type: R, joins: [ground, arm], axis: [0, 1, 0], point: [10, 20, 30]}
+  - {name: ball, type: S, joins: [arm, ground], point: [10, 20, 30]}""",
+        """  - {name: ball, type: S, joins: [arm, ground], point: [10, 20, 30]}
+  - {name: hinge, type: R, joins: [ground, arm], axis: [0, 1, 0], point: [10, 20, 30]}"""), "b.yaml")
+    for command in (["solve", path, "--at", "0.5"], ["solve", path]):
+        code, out, err = run_cli(command)
+        assert code == 0, err
+        rows = {line.split()[0]: line for line in out.splitlines() if line.split()[:1] in (["ball"], ["hinge"])}
+        assert "R input" in rows["hinge"] and "input" not in rows["ball"]

@@ -139,7 +139,19 @@ def reported_linkage(linkage):
     shown = replace(linkage, pairs=tuple(pairs), links=links, joints=(),
                     reference=None, motion_length=linkage.length_scale)
     object.__setattr__(shown, "solved", linkage)    # whose pair indices the motion uses
+    object.__setattr__(shown, "row_of", {comps[0]: row for row, (_, _, comps, joint)
+                                         in enumerate(linkage.rows)
+                                         if joint is None or joint.kind == "C"})
     return shown
+
+
+def shown_inputs(linkage, motion) -> set:
+    """The rows of a report's linkage (:func:`reported_linkage`, or any linkage) that the
+    motion drives: its inputs' pair indices, mapped to rows."""
+    if motion is None:
+        return set()
+    row_of = getattr(linkage, "row_of", None)
+    return set(motion.inputs) if row_of is None else {row_of[i] for i in motion.inputs}
 
 
 def reported(result: Result) -> Result:

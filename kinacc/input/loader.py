@@ -513,9 +513,7 @@ def _motion(node: Located, linkage: Linkage, units: Units, reference=None) -> Mo
         pose = _pose(entries["end_effector"], units)
     if "inputs" in entries:
         for name, cell in entries["inputs"].entries():
-            if name not in linkage.pair_names:
-                raise cell.error(f"no pair named '{clip(name)}'{suggest(name, linkage.pair_names)}")
-            index = linkage.pair_index(name)
+            index = _named_pair(linkage, name, cell, "driven")
             kind = "angle" if linkage.pairs[index].is_angular else "length"
             inputs[index] = expression(cell, kind, units)
         # with an end-effector task, driven pairs complete a redundant arm's task (the count
@@ -595,6 +593,24 @@ def _pose(node: Located, units: Units) -> PoseMotion:
     return PoseMotion(position, ConstantOrientation(_rotation(orient, units)))
 
 
+def _named_pair(linkage: Linkage, name: str, cell: Located, what: str) -> int:
+    """The index of the one-freedom pair ``name`` names, as the report lists the pairs: a
+    pair, or a C joint's ``C.rotation`` / ``C.slide``. An S or U joint cannot be ``what``
+    (driven, given a value): its rotation has several freedoms."""
+    rows = {row[0]: row for row in linkage.rows}
+    row = rows.get(name)
+    if row is None:
+        listed = [r[0] for r in linkage.rows]
+        raise cell.error(f"no pair named '{clip(name)}'{suggest(name, listed)}")
+    _, kind, comps, joint = row
+    if joint is not None and joint.kind in ("S", "U"):
+        full = {"S": "spherical (S)", "U": "universal (U)"}[joint.kind]
+        raise cell.error(f"'{name}' is a {full} pair: its rotation has {len(comps)} freedoms, "
+                         f"so it cannot be {what}; drive a one-freedom pair, or prescribe a "
+                         "link's motion with 'end_effector'")
+    return comps[0]
+
+
 def _branch(node: Located, linkage: Linkage, units: Units) -> Branch:
     """``branch: {near: …}``, ``{index: N}`` or ``{name: …}`` (exactly one)."""
     entries = node.mapping(optional=("near", "index", "name"))
@@ -609,6 +625,9 @@ def _branch(node: Located, linkage: Linkage, units: Units) -> Branch:
     cell = entries["near"]
     if cell.is_sequence:
         items = cell.sequence()
+        if linkage.joints:
+            raise cell.error("with S, U or C pairs give 'near' by name, e.g. near: {"
+                             f"{linkage.rows[0][0]}: 0}}: a list would need a value per component")
         if len(items) != len(linkage.pairs):
             raise cell.error(f"expected {len(linkage.pairs)} values, one per pair "
                              f"({', '.join(linkage.pair_names)}); got {len(items)}")
@@ -616,9 +635,7 @@ def _branch(node: Located, linkage: Linkage, units: Units) -> Branch:
     else:
         pairs = []
         for name, item in cell.entries():
-            if name not in linkage.pair_names:
-                raise item.error(f"no pair named '{clip(name)}'{suggest(name, linkage.pair_names)}")
-            pairs.append((linkage.pair_index(name), item))
+            pairs.append((_named_pair(linkage, name, item, "given a value"), item))
     for index, item in pairs:
         kind = "angle" if linkage.pairs[index].is_angular else "length"
         near[index] = quantity(item, kind, units)

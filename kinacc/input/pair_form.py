@@ -112,6 +112,12 @@ def pairs_linkage(pairs_node: Located, links_node, fixed_node, units, root: Loca
             raise where.error(f"pair name '{name}' is used twice (also pair {names[name] + 1}); "
                               "give each pair its own 'name'")
         names[name] = index
+        if kind == "C":     # its rows are C.rotation and C.slide: no pair may be named so
+            for row in (f"{name}.rotation", f"{name}.slide"):
+                if row in names:
+                    raise item.error(f"pair name '{row}' is used twice (also pair "
+                                     f"{names[row] + 1}); rename one")
+                names[row] = index
         if kind in ("S", "U", "C"):
             joint = _joint(kind, name, parent, child, entries, item, units, len(pairs))
             components, virtual = joint

@@ -195,6 +195,8 @@ def drawing_figure(result, k: int = 0, frames: bool = False, extent=None):
     size = 2.0 * half
     artists = {}
     for link, polyline in sk.links.items():
+        if link not in linkage.real_links:      # a joint's virtual link: drawn as its joint
+            continue
         fixed = link == linkage.fixed
         (line,) = ax.plot(*polyline[k].T, color=COLOURS["fixed" if fixed else "link"],
                           linewidth=2.6 if not fixed else 2.0, linestyle="-" if not fixed else "--",
@@ -208,6 +210,18 @@ def drawing_figure(result, k: int = 0, frames: bool = False, extent=None):
     length = AXIS_FRACTION * size
     for j, pair in enumerate(linkage.pairs):
         colour = COLOURS["slide" if pair.kind == "P" else "axis"]
+        joint = linkage.joint_of.get(j)
+        if joint is not None and joint.kind == "S":
+            if j == joint.components[0]:      # a ball joint: its centre, once, by its name
+                (ball,) = ax.plot(*sk.joints[k, j, :, None], marker="o", markersize=7,
+                                  color=colour, zorder=5, markeredgecolor="white",
+                                  markeredgewidth=0.6, gid=f"joint:{joint.name}")
+                text = ax.text(*sk.joints[k, j], f"  {joint.name}", fontsize=8.5, color=colour,
+                               weight="bold", zorder=6)
+                artists[f"joint:{joint.name}"] = (ball, lambda i, j=j: sk.joints[i, j][None])
+                artists[f"label:{joint.name}"] = (text, lambda i, j=j: sk.joints[i, j])
+            continue
+        label = pair.name if joint is None else (joint.name if j == joint.components[0] else "")
 
         def arrow(i, j=j):
             return np.stack([sk.joints[i, j], sk.joints[i, j] + length * sk.axes[i, j]])
@@ -219,7 +233,7 @@ def drawing_figure(result, k: int = 0, frames: bool = False, extent=None):
         (base,) = ax.plot(*sk.joints[k, j, :, None], marker="^" if grounded else "o",
                           markersize=7 if grounded else 5, color=colour, zorder=5,
                           markeredgecolor="white", markeredgewidth=0.6)
-        text = ax.text(*(sk.joints[k, j] + 1.1 * length * sk.axes[k, j]), f" {pair.name}",
+        text = ax.text(*(sk.joints[k, j] + 1.1 * length * sk.axes[k, j]), f" {label}",
                        fontsize=8.5, color=colour, weight="bold", zorder=6)
         artists[f"pair:{pair.name}"] = (line, arrow)
         artists[f"head:{pair.name}"] = (head, lambda i, a=arrow: a(i)[1:])

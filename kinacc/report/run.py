@@ -205,6 +205,12 @@ def _walk(request: Request, linkage, motion, summary=False, peaks=False, history
                 linkage=_shown(linkage))
 
 
+def _shown_inputs(linkage, motion):
+    from ..derive.joints import shown_inputs
+
+    return shown_inputs(_shown(linkage), motion)
+
+
 def _shown(linkage):
     """The linkage as the report lists it (one row per joint, :mod:`kinacc.derive.joints`)."""
     if not linkage.joints:
@@ -359,7 +365,7 @@ def solve(request: Request) -> None:
         marks = None
         if at:
             marks = result if result is not None else _analyse(request, linkage, motion, at)
-        save(solve_figure(walk.history, marks, request.display, inputs=tuple(motion.inputs)),
+        save(solve_figure(walk.history, marks, request.display, inputs=tuple(sorted(_shown_inputs(linkage, motion)))),
              request.plot)
     if request.fmt != "table":
         _emit(request, _watch_limits(request, linkage, _pieces(request, linkage, motion, at)),

@@ -81,6 +81,20 @@ def input_lines(linkage, motion, result: Result | None = None, k: int | None = N
     return lines
 
 
+def _joint_notes(linkage, compare: bool = False) -> list:
+    """What an S or U row holds (:mod:`kinacc.derive.joints`), when the table has one."""
+    kinds = sorted({p.kind for p in linkage.pairs if p.kind in ("S", "U")})
+    if not kinds:
+        return []
+    which = " and ".join(kinds)
+    if compare:
+        return [f"{which}: relative α is |α_rel| (d/dt in the parent), α#·s is α#·ω_rel/|ω_rel|, "
+                "E = Ω_parent × ω_rel; the vectors: --format json."]
+    return [f"{which}: position is the angle of the relative rotation from the drawing, "
+            "velocity |ω_rel|, acceleration |α_rel| (d/dt in the parent); the vectors: "
+            "--format json."]
+
+
 def _note(*lines: str):
     """Lines printed under a table at the full width (a caption would wrap at the table's)."""
     from rich.text import Text
@@ -123,7 +137,8 @@ def compare_tables(result: Result, display: Display = Display()):
                           number(ax, decimals, zero), number(e, decimals, zero),
                           percent(comparison.relative_difference[k, j]),
                           reason if code != verdict.DIFFERS else "[bold]differs[/bold]")
-        tables += [_headed(table, input_lines(result.linkage, result.motion, result, k)), _note(EXPLANATION)]
+        tables += [_headed(table, input_lines(result.linkage, result.motion, result, k)),
+                   _note(EXPLANATION, *_joint_notes(result.linkage, compare=True))]
     return tables
 
 
@@ -161,7 +176,8 @@ def summary_table(linkage, summary, display: Display = Display(), motion=None):
         table.add_row(pair.name, number(largest[j], decimals, 0.0),
                       "—" if not np.isfinite(at) else f"{at:.6g}",
                       percent(summary.share[j]), reason)
-    return [_headed(table, input_lines(linkage, motion)), _note(EXPLANATION, SUMMARY_NOTE)]
+    return [_headed(table, input_lines(linkage, motion)),
+            _note(EXPLANATION, SUMMARY_NOTE, *_joint_notes(linkage, compare=True))]
 
 
 PEAKS_HINT = ("Tables at instants: --at T (repeatable) or --per-instant; every sample: "
@@ -200,7 +216,9 @@ def peaks_table(linkage, peaks, display: Display = Display(), motion=None, point
         if order is not None and not mixed:
             header = f"{header} [{unit(kind0, order)}]"
         table.add_column(_escape(header), justify="right")
-    driven = set(motion.inputs) if motion is not None else set()
+    from ..derive.joints import shown_inputs
+
+    driven = shown_inputs(linkage, motion)
     extent = np.maximum(np.abs(low), np.abs(high))
     places = {kind: (decimals(extent, kind), decimals(speed, kind), decimals(acceleration, kind))
               for kind in (True, False)}
@@ -213,7 +231,7 @@ def peaks_table(linkage, peaks, display: Display = Display(), motion=None, point
                       f"{number(speed[j], d[1])}{suffix[1]}", f"{peaks.speed_at[j]:.6g}",
                       f"{number(acceleration[j], d[2])}{suffix[2]}",
                       f"{peaks.acceleration_at[j]:.6g}")
-    notes = [PEAKS_HINT]
+    notes = [PEAKS_HINT] + _joint_notes(linkage)
     if points:
         notes.append("--points are reported at instants: give --at or --per-instant.")
     return [_headed(table, input_lines(linkage, motion)), _note(*notes)]
@@ -280,7 +298,9 @@ def solve_tables(result: Result, display: Display = Display(), motion=None, poin
         prefix = power_label(scales[kind]) if order == 2 else ""
         return prefix + display.unit(kind, linkage.length_unit, order)
 
-    driven = set(motion.inputs) if motion is not None else set()
+    from ..derive.joints import shown_inputs
+
+    driven = shown_inputs(linkage, motion)
     motions = _point_motions(result, points)
     states = _link_motions(result) if links else []
     tables = []
@@ -300,7 +320,7 @@ def solve_tables(result: Result, display: Display = Display(), motion=None, poin
                 cells.append(f"{text} {unit(kind, order)}" if mixed else text)
             table.add_row(pair.name, pair.kind + (" input" if j in driven else ""), *cells)
         tables.append(_headed(table, input_lines(result.linkage, motion, result, k)))
-        lines = _pose_lines(result, motion, k)
+        lines = _pose_lines(result, motion, k) + _joint_notes(linkage)
         if lines:
             tables.append(_note(*lines))
         if motions:
