@@ -413,3 +413,19 @@ def test_a_driven_pair_after_a_joint_is_marked_as_the_input(tmp_path):
         assert code == 0, err
         rows = {line.split()[0]: line for line in out.splitlines() if line.split()[:1] in (["ball"], ["hinge"])}
         assert "R input" in rows["hinge"] and "input" not in rows["ball"]
+
+
+def test_reconcile_reads_a_joints_columns(tmp_path, rssr):
+    """An export's columns name the report's rows: an S joint's |α_rel| column is recognised
+    as the relative value and its |α#| column as Adams' default (WDTM(I, J, J) and WDTM(I, J),
+    printed to 6 decimals)."""
+    view = reported(rssr)
+    A, B = (view.linkage.pair_index(n) for n in ("A", "B"))
+    lines = ["time,A,B_adams"] + [f"{float(t)!r},{view.qdd[k, A]:.6f},{view.adams_magnitude[k, B]:.6f}"
+                                  for k, t in enumerate(view.t[:60])]
+    export = tmp_path / "export.csv"
+    export.write_text("\n".join(lines) + "\n")
+    code, out, err = run_cli(["reconcile", "rssr", str(export), "--column", "B=B_adams"])
+    assert code == 0, err
+    rows = {line.split("│")[1].strip(): line for line in out.splitlines() if line.count("│") > 5}
+    assert "relative α" in rows["A"] and "Adams-style |α#|" in rows["B_adams"]

@@ -198,7 +198,10 @@ def run(linkage: str, path: str, mapping, unit, time_column, slack: float, fmt: 
         check_distinct({"--output": output},
                        {"the linkage file": resolve(linkage), "the motion file": motion_file})
     model, motion = load(linkage, motion_file, given)
-    export = read_export(path, model, mapping, unit, time_column)
+    from ..derive.joints import reported, reported_linkage
+
+    # columns name the report's rows: an S or U joint is one (|α_rel|, |α#|), C's two
+    export = read_export(path, reported_linkage(model), mapping, unit, time_column)
     check_times(export, motion.grid)
     progress = progress_for(f"{model.name}: following the motion", quiet)
     try:
@@ -207,7 +210,7 @@ def run(linkage: str, path: str, mapping, unit, time_column, slack: float, fmt: 
     finally:
         if progress is not None:
             progress.close()
-    outcome = reconcile_pieces(pieces, export, slack)
+    outcome = reconcile_pieces(map(reported, pieces) if model.joints else pieces, export, slack)
 
     def write(handle):
         if fmt == "csv":
