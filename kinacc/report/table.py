@@ -88,8 +88,9 @@ def _joint_notes(linkage, compare: bool = False) -> list:
         return []
     which = " and ".join(kinds)
     if compare:
-        return [f"{which}: relative α is |α_rel| (d/dt in the parent), α#·s is α#·ω_rel/|ω_rel|, "
-                "E = Ω_parent × ω_rel; the vectors: --format json."]
+        return [f"{which}: relative α is |α_rel| (d/dt in the parent), α#·s is α#·ω_rel/|ω_rel|; "
+                "α# = α_rel + E with E = Ω_parent × ω_rel ⟂ ω_rel, not ⟂ α_rel, so |α#| may "
+                "also be below |α_rel|; the vectors: --format json."]
     return [f"{which}: position is the angle of the relative rotation from the drawing, "
             "velocity |ω_rel|, acceleration |α_rel| (d/dt in the parent); the vectors: "
             "--format json."]
