@@ -209,16 +209,18 @@ def start_configuration(problem: Problem, branch: Branch, prescribed_start, tol=
         raise AnalysisError(error.args[0], t=float(prescribed_start.t[0])) from None
 
 
-def checked_start(problem: Problem, motion: Motion, branch: Branch, prescribed_start, tol=DEFAULT):
+def checked_start(problem: Problem, motion: Motion, branch: Branch, prescribed_start, tol=DEFAULT,
+                  counted: bool = False):
     """:func:`start_configuration`, then the mobility check there (:mod:`kinacc.solve.mobility`);
     a start that cannot be assembled is explained (wrong inputs → InputError, else the instant
-    and the input values)."""
+    and the input values). ``counted``: the inputs' count is already checked."""
     from .solve.mobility import check_count, unassembled
 
     guess = np.zeros(len(problem.linkage.pairs))
     for index, value in branch.near.items():
         guess[index] = value
-    check_count(problem, prescribed_start, guess, motion, tol)
+    if not counted:
+        check_count(problem, prescribed_start, guess, motion, tol)
     try:
         q0 = start_configuration(problem, branch, prescribed_start, tol)
     except AnalysisError as error:
@@ -469,7 +471,29 @@ def positions(problem: Problem, motion: Motion, at=None, intervals: int | None =
     if tracked is not None:
         return tracked
     from .solve.chart import movable
+    from .solve.decompose import independent_legs
 
+    legs = independent_legs(problem) if not allow_branch_switch else None
+    if legs is not None and all(leg.branch(branch) is not None for leg in legs):
+        # a parallel mechanism's inverse task: one serial arm per leg (kinacc.solve.decompose)
+        if at is not None:
+            times = np.union1d(times, at)
+        start = prescribe(problem, motion, times[:1])
+        _count_legs(problem, legs, motion, branch, start, tol)
+        # the whole linkage assembled at the start (its checks and messages), each leg then
+        # followed from there
+        q0 = checked_start(problem, motion, branch, start, tol, counted=True)
+        Q = np.empty((len(times), len(problem.linkage.pairs)))
+        # a leg's residual is weighted by its own (shorter) length scale: converged to a tenth
+        # of the tolerance, the whole linkage's residual stays as small as when solved whole
+        tight = replace(tol, position=0.1 * tol.position)
+        for leg in legs:
+            here = leg.motion(motion)
+            start = Branch(near={k: float(q0[i]) for k, i in enumerate(leg.pairs)})
+            Q[:, list(leg.pairs)] = _follow(leg.problem, here, times, start, tight)
+        if at is None:
+            return times, Q, ()
+        return at, Q[np.searchsorted(times, at)], ()
     if movable(problem.linkage, problem.held):
         # S joints: followed in windows, each in charts centred at its start (the reported
         # instants among the grid's, so that no solution is continued in a far chart)
@@ -506,6 +530,36 @@ def _follow_in_chunks(problem, motion, times, branch, tol, chunk, progress=None)
         Q[start:start + len(piece)] = follow(problem, motion, prescribed, q, tol, progress=report)
         q = Q[start + len(piece) - 1]
     return Q
+
+
+def _count_legs(problem, legs, motion, branch, start, tol):
+    """The inputs' count, leg by leg (each a serial arm's task: cheap); where a leg's is wrong,
+    the whole linkage's count (:func:`kinacc.solve.mobility.check_count`) gives the error, in
+    the whole linkage's terms."""
+    from .core.errors import InputError
+    from .solve.mobility import check_count
+
+    try:
+        for leg in legs:
+            here = leg.motion(motion)
+            check_count(leg.problem, prescribe(leg.problem, here, start.t), np.zeros(len(leg.pairs)),
+                        here, tol)
+    except InputError:
+        guess = np.zeros(len(problem.linkage.pairs))
+        for index, value in branch.near.items():
+            guess[index] = value
+        check_count(problem, start, guess, motion, tol)
+        raise
+
+
+def _follow(problem, motion, times, branch, tol, progress=None):
+    """The branch followed along ``times`` from its checked start: in windows of re-centred
+    charts with S joints (:func:`_follow_charted`), else in pieces (:func:`_follow_in_chunks`)."""
+    from .solve.chart import movable
+
+    if movable(problem.linkage, problem.held):
+        return _follow_charted(problem, motion, times, branch, tol, progress)
+    return _follow_in_chunks(problem, motion, times, branch, tol, CHUNK, progress)
 
 
 #: Windows of :func:`_follow_charted`: the shortest after a re-charting (a window then spans
@@ -598,6 +652,12 @@ def rates(problem: Problem, motion: Motion, t, Q, tol: Tolerances = DEFAULT) -> 
     """
     linkage = problem.linkage
     t = np.asarray(t, dtype=float)
+    if linkage.is_closed and problem.constraints[0].kind == "end_effector":
+        from .solve.decompose import independent_legs
+
+        legs = independent_legs(problem)
+        if legs is not None:
+            return _rates_by_legs(problem, legs, motion, t, Q, tol)
     prescribed = prescribe(problem, motion, t)
     Q = np.array(Q, dtype=float)
     Q[:, list(problem.known)] = prescribed.q
@@ -633,6 +693,24 @@ def rates(problem: Problem, motion: Motion, t, Q, tol: Tolerances = DEFAULT) -> 
     angular = screws[..., :3]
     rate_axes = qd[..., None] * angular                              # ω s of every pair
     sharp = adams_style(qdd, qd, angular, parent_paths(linkage) @ rate_axes, rate_axes)
+    return Result(problem, motion, t, Q, qd, qdd, screws, sharp)
+
+
+def _rates_by_legs(problem: Problem, legs, motion: Motion, t, Q, tol=DEFAULT) -> Result:
+    """:func:`rates` of a parallel mechanism's inverse task, leg by leg
+    (:mod:`kinacc.solve.decompose`: each leg's pose equations are the loops' and the task's,
+    rearranged), then ``α#`` from the whole linkage's parent links."""
+    N, n = len(t), len(problem.linkage.pairs)
+    Q = np.array(Q, dtype=float)
+    qd, qdd, screws = np.empty((N, n)), np.empty((N, n)), np.empty((N, n, 6))
+    for leg in legs:
+        part = rates(leg.problem, leg.motion(motion), t, Q[:, list(leg.pairs)], tol)
+        columns = list(leg.pairs)
+        Q[:, columns], qd[:, columns], qdd[:, columns] = part.q, part.qd, part.qdd
+        screws[:, columns] = part.screws
+    angular = screws[..., :3]
+    rate_axes = qd[..., None] * angular
+    sharp = adams_style(qdd, qd, angular, parent_paths(problem.linkage) @ rate_axes, rate_axes)
     return Result(problem, motion, t, Q, qd, qdd, screws, sharp)
 
 
