@@ -110,7 +110,8 @@ def peak_memory(intervals):
 
 #: The shipped linkages of section 2, as ``kinacc examples`` names them.
 LINKAGES = ("fanuc", "offset-wrist-6r", "six-bar", "bennett", "slider-crank", "planar-four-bar",
-            "spherical-four-bar")
+            "spherical-four-bar", "redundant-7r", "planar-3rpr", "rssr", "double-wishbone",
+            "stewart-gough")
 
 
 def per_sample(linkage, motion, samples):
