@@ -315,6 +315,11 @@ def branches(linkage: Linkage, motion: Motion, at=None) -> dict:
     for index, value in motion.branch.near.items():
         guess[index] = value
     check_count(problem, here, guess, motion)
+    from .solve.decompose import independent_legs
+
+    legs = independent_legs(problem, smallest=0)
+    if legs is not None:
+        return _leg_branches(linkage, motion, problem, legs, t)
     solutions = enumerate_solutions(problem, here)
     if not solutions.items and linkage.is_closed:
         unassembled(problem, here, guess, AnalysisError("no solution", t=t), motion)
@@ -343,6 +348,50 @@ def branches(linkage: Linkage, motion: Motion, at=None) -> dict:
                        "condition_number": float(s.condition)}
                       for k, s in enumerate(solutions.items)],
         **({"idle_freedoms": [f.as_dict(solved) for f in problem.idle]} if problem.idle else {}),
+    }
+
+
+def _leg_branches(linkage: Linkage, motion: Motion, problem: Problem, legs, t: float) -> dict:
+    """:func:`branches` of a parallel mechanism's inverse task (:mod:`kinacc.solve.decompose`):
+    the solutions of each leg, its own serial arm on the prescribed pose; the assemblies of the
+    whole are every combination of them (``assemblies``). ``solutions`` is empty: the legs'
+    lists say it all (no forward kinematics is asked)."""
+    from .solve.branch import enumerate_solutions, selected_index
+
+    selected_q, note = None, None
+    try:
+        selected_q = analyse(linkage, motion, at=[t]).q[0]
+    except AnalysisError as error:
+        note = f"the file's branch cannot be followed to t = {t:g}: {error.message}"
+    listed, assemblies, complete = [], 1, True
+    for k, leg in enumerate(legs, 1):
+        here = leg.motion(motion)
+        solutions = enumerate_solutions(leg.problem, prescribe(leg.problem, here, [t]))
+        assemblies *= len(solutions.items)
+        complete = complete and solutions.complete
+        sub = leg.problem.linkage
+        listed.append({
+            "leg": k,
+            "pairs": [name for name, *_ in sub.rows],
+            "method": solutions.method,
+            "complete": solutions.complete,
+            "selected": (None if selected_q is None else
+                         selected_index(leg.problem, solutions, selected_q[list(leg.pairs)])),
+            "solutions": [{"index": i, "name": s.name, "positions": listed_positions(sub, s.q),
+                           "condition_number": float(s.condition)}
+                          for i, s in enumerate(solutions.items)],
+        })
+    solved = problem.linkage
+    held = set(problem.held)
+    return {
+        "linkage": linkage.name, "t": t, "complete": complete,
+        "method": f"leg by leg: {len(legs)} legs, each a serial arm on the prescribed pose",
+        "selected": None, "note": note,
+        "pairs": [name for name, *_ in solved.rows],
+        "driven": [name for name, _, comps, joint in solved.rows
+                   if comps[0] in problem.known and comps[0] not in held
+                   and (joint is None or joint.kind == "C")],
+        "solutions": [], "legs": listed, "assemblies": assemblies,
     }
 
 

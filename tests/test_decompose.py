@@ -68,3 +68,31 @@ def test_a_wrong_count_in_a_leg_is_said_in_the_whole_linkages_terms(tmp_path):
     assert result.exit_code == 2, result.output
     assert "the task over-determines the linkage" in result.output
     assert len(result.output.strip().splitlines()) == 1
+
+
+def test_branches_of_a_parallel_mechanism_are_listed_leg_by_leg():
+    """Each U-P-S leg has four inverse solutions at t = 0 (U's two ways to point the leg,
+    times the slide's sign): their leg lengths are ±|p + R b_i − a_i|; the whole has 4⁶."""
+    import json
+
+    from click.testing import CliRunner
+
+    from kinacc.cli import main
+    from tests.test_stewart import leg_closed_form
+
+    result = CliRunner().invoke(main, ["branches", "stewart-gough", "--format", "json"])
+    assert result.exit_code == 0, result.output
+    listing = json.loads(result.stdout)
+    assert listing["solutions"] == [] and listing["assemblies"] == 4096
+    length = leg_closed_form(np.array([0.0]))[0][0]
+    for k, leg in enumerate(listing["legs"]):
+        assert len(leg["solutions"]) == 4 and leg["selected"] is not None
+        slide = leg["pairs"].index(f"leg{k + 1}")
+        values = sorted(s["positions"][slide] for s in leg["solutions"])
+        assert values == pytest.approx([-length[k]] * 2 + [length[k]] * 2, rel=1e-9)
+        followed = leg["solutions"][leg["selected"]]["positions"][slide]
+        assert followed == pytest.approx(length[k], rel=1e-9)
+    result = CliRunner().invoke(main, ["branches", "stewart-gough", "--format", "csv"])
+    rows = result.stdout.strip().splitlines()
+    assert rows[0].startswith("leg,index,name,selected,condition_number,U1,leg1,S1,")
+    assert len(rows) == 1 + 24

@@ -511,6 +511,18 @@ def branches_csv(listing: dict) -> str:
 
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
+    if listing.get("legs"):   # a parallel mechanism: one row per leg's solution, its pairs'
+        pairs = list(listing["pairs"])   # values in their columns, the other legs' empty
+        writer.writerow(["leg"] + list(BRANCH_COLUMNS) + pairs)
+        for leg in listing["legs"]:
+            for s in leg["solutions"]:
+                row = [""] * len(pairs)
+                for name, x in zip(leg["pairs"], s["positions"]):
+                    row[pairs.index(name)] = repr(float(x))
+                writer.writerow([leg["leg"], s["index"], s["name"] or "",
+                                 "true" if s["index"] == leg["selected"] else "false",
+                                 repr(float(s["condition_number"]))] + row)
+        return buffer.getvalue()
     writer.writerow(list(BRANCH_COLUMNS) + list(listing["pairs"]))
     for s in listing["solutions"]:
         writer.writerow([s["index"], s["name"] or "", "true" if s["index"] == listing["selected"]

@@ -466,7 +466,10 @@ def render(tables, file=None, spaced: bool = True) -> None:
 
 
 def branch_table(listing: dict):
-    """The solutions of ``kinacc branches`` (:func:`kinacc.analysis.branches`)."""
+    """The solutions of ``kinacc branches`` (:func:`kinacc.analysis.branches`); of a parallel
+    mechanism's inverse task, one table per leg."""
+    if listing.get("legs"):
+        return _leg_branch_tables(listing)
     from rich import box
     from rich.table import Table
 
@@ -498,3 +501,21 @@ def branch_table(listing: dict):
         row += [f"{s['condition_number']:.3g}"]
         table.add_row(*row)
     return table
+
+
+def _leg_branch_tables(listing: dict):
+    """One :func:`branch_table` per leg, and how many assemblies the whole has."""
+    from rich.console import Group
+
+    parts = []
+    for leg in listing["legs"]:
+        part = branch_table({**leg, "linkage": f"{listing['linkage']}, leg {leg['leg']}",
+                             "t": listing["t"], "note": None, "driven": [],
+                             "idle_freedoms": None})
+        parts.append(part)
+    count = listing["assemblies"]
+    text = (f"{listing['linkage']}: the platform's pose fixes each leg apart ({listing['method']}); "
+            f"the assemblies of the whole are every combination of the legs' solutions: {count}"
+            + ("" if listing["complete"] else " or more") + ". ► marks the branch the file follows."
+            + (f" {listing['note']}" if listing.get("note") else ""))
+    return Group(*parts, _note(text))

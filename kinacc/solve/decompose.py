@@ -62,9 +62,11 @@ class Leg:
         return Branch(near={position[i]: v for i, v in branch.near.items() if i in position})
 
 
-def independent_legs(problem: Problem):
+def independent_legs(problem: Problem, smallest: int | None = None):
     """The legs of ``problem`` (module docstring), or None if it is not made of them (no
-    end-effector task, no loop, a pair outside every leg, a leg that branches)."""
+    end-effector task, no loop, a pair outside every leg, a leg that branches), or if it has
+    no more unknowns than ``smallest`` (default :data:`SPLIT_ABOVE`; 0: any)."""
+    smallest = SPLIT_ABOVE if smallest is None else smallest
     linkage = problem.linkage
     task = [c for c in problem.constraints if c.kind == "end_effector"]
     if (not task or task[0].task != "pose" or not linkage.is_closed
@@ -90,7 +92,7 @@ def independent_legs(problem: Problem):
         seen.update(link for i in path for link in (linkage.pairs[i].parent, linkage.pairs[i].child))
         legs.append(path)
         used.update(path)
-    if len(used) != len(linkage.pairs) or len(legs) < 2 or len(problem.unknown) <= SPLIT_ABOVE:
+    if len(used) != len(linkage.pairs) or len(legs) < 2 or len(problem.unknown) <= smallest:
         return None
     return [_leg(problem, path) for path in legs]
 
