@@ -82,6 +82,21 @@ def test_rssr_output_angle_matches_the_closed_form_along_the_whole_motion(rssr):
     assert np.max(np.abs(np.angle(np.exp(1j * (got - phi))))) < 1e-10
     assert np.max(np.abs(rssr.qd[:, O4] - phi_dot)) < 1e-10 * np.max(np.abs(phi_dot))
     assert np.max(np.abs(rssr.qdd[:, O4] - phi_ddot)) < 1e-10 * np.max(np.abs(phi_ddot))
+    # and the rates against central differences of the closed-form angle (Richardson,
+    # h = 1e-4 s: truncation ~(h ω)⁴ ≈ 1e-14, rounding ~1e-16/h² ≈ 1e-8 of the acceleration)
+    h = 1e-4
+
+    def angle(t):
+        return rssr_closed_form(2 * np.pi * t, np.full_like(t, 2 * np.pi))[0]
+
+    t = rssr.t[(rssr.t > 2 * h) & (rssr.t < 1 - 2 * h)]
+    values = np.stack([angle(t + k * h) for k in (-2, -1, 0, 1, 2)], axis=1)
+    d1 = (4 * (values[:, 3] - values[:, 1]) / (2 * h) - (values[:, 4] - values[:, 0]) / (4 * h)) / 3
+    d2 = (4 * (values[:, 3] - 2 * values[:, 2] + values[:, 1]) / h ** 2
+          - (values[:, 4] - 2 * values[:, 2] + values[:, 0]) / (4 * h ** 2)) / 3
+    inside = np.isin(rssr.t, t)
+    assert np.max(np.abs(rssr.qd[inside, O4] - d1)) < 1e-9 * np.max(np.abs(d1))
+    assert np.max(np.abs(rssr.qdd[inside, O4] - d2)) < 1e-6 * np.max(np.abs(d2))
     # the rocker swings between 69.6° and 137.9°, as the file says
     assert math.degrees(phi.min()) == pytest.approx(69.587, abs=1e-3)
     assert math.degrees(phi.max()) == pytest.approx(137.875, abs=1e-3)
@@ -145,13 +160,16 @@ def relative_rotation(result, joint):
     return P, np.swapaxes(P, -1, -2) @ poses[joint.child][:, :3, :3]
 
 
-def test_joint_vectors_match_differences_of_the_solved_orientations():
+@pytest.mark.parametrize("name", ["rssr", "double-wishbone", "stewart-gough"])
+def test_joint_vectors_match_differences_of_the_solved_orientations(name):
     """ω_rel, α_rel (derivative in the parent) and α# (in the ground) against central
     differences of R_rel = R_parentᵀ R_child from link poses at t ± h, t ± 2h (Richardson):
-    truncation ~(h/τ)⁴, rounding ~1e-16/h²: 1e-6 relative is tight for h = 1e-3 s."""
-    linkage, motion = kinacc.load("rssr")
-    h = 1e-3
-    centres = np.linspace(0.05, 0.95, 7)
+    truncation ~(h/τ)⁴, rounding ~1e-16/h²: 1e-6 relative is tight for h = 1e-3 of the
+    motion's duration (τ ≥ 0.1 s here), for every S and U joint."""
+    linkage, motion = kinacc.load(name)
+    duration = motion.grid.stop - motion.grid.start
+    h = 1e-3 * duration
+    centres = motion.grid.start + duration * np.linspace(0.05, 0.95, 7)
     at = (centres[:, None] + h * np.array([-2, -1, 0, 1, 2])[None, :]).ravel()
     result = analyse(linkage, motion, at=at)
     index = np.searchsorted(result.t, at).reshape(len(centres), 5)
