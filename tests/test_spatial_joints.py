@@ -138,16 +138,20 @@ def vector_joints(result):
     return [j for j in result.linkage.joints if j.is_vector]
 
 
-def test_joint_identities(rssr):
+@pytest.mark.parametrize("name", ["rssr", "double-wishbone", "stewart-gough"])
+def test_joint_identities(name):
     """α# − α_rel = Ω_parent × ω_rel to 1e-12 relative, with Ω_parent from the links' states
     (link_states along the tree); the joint's α# equals the sum of its components' α#
-    (analysis.rates, per one-freedom pair): two independent routes to the same vector."""
+    (analysis.rates, per one-freedom pair): two independent routes to the same vector —
+    for every S and U joint of the shipped linkages."""
+    rssr = analyse(*kinacc.load(name))
     omega_parents = parent_paths(rssr.linkage) @ (rssr.qd[..., None] * rssr.screws[..., :3])
     for joint in vector_joints(rssr):
         motion = joint_motion(rssr, joint)
         scale = np.max(np.linalg.norm(motion.sharp, axis=-1))
         omega_parent = rssr.twists[joint.parent][:, :3]
-        assert np.allclose(omega_parent, omega_parents[:, joint.components[0]], atol=1e-12 * 10)
+        scale_w = np.max(np.linalg.norm(omega_parent, axis=-1), initial=1e-300)
+        assert np.max(np.abs(omega_parent - omega_parents[:, joint.components[0]])) <= 1e-12 * scale_w
         E = np.cross(omega_parent, motion.omega)
         assert np.max(np.abs(motion.sharp - motion.alpha - E)) <= 1e-12 * scale
         summed = rssr.adams[:, list(joint.components)].sum(axis=1)
