@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 import kinacc
-import kinacc.solve.decompose as decompose
 from kinacc.analysis import analyse, problem_for
+from kinacc.solve import decompose
 
 
 @pytest.mark.parametrize("name, legs", [("stewart-gough", 6), ("planar-3rpr", 3)])
@@ -42,10 +42,9 @@ def test_leg_by_leg_equals_the_whole_linkage(name, monkeypatch):
 
 def test_a_partial_task_is_not_split():
     """With only the platform's position prescribed its orientation is the legs' together."""
-    from tests.test_tasks import FIVE_BAR
-
-    import kinacc.analysis as analysis
+    from kinacc import analysis
     from kinacc.input.source import parse_document
+    from tests.test_tasks import FIVE_BAR
 
     linkage, motion = analysis.from_document(parse_document(FIVE_BAR, "five-bar.yaml"))
     assert decompose.independent_legs(problem_for(linkage, motion)) is None
@@ -59,7 +58,9 @@ def test_a_wrong_count_in_a_leg_is_said_in_the_whole_linkages_terms(tmp_path):
     from kinacc.cli import main
     from kinacc.input.catalog import resolve
 
-    text = open(resolve("stewart-gough"), encoding="utf-8").read().replace(
+    with open(resolve("stewart-gough"), encoding="utf-8") as handle:
+        text = handle.read()
+    text = text.replace(
         "  end_effector:                # the platform frame",
         "  inputs: {leg1: 640}\n  end_effector:                # the platform frame")
     path = tmp_path / "sg.yaml"

@@ -387,7 +387,8 @@ def test_an_idle_spin_of_a_chain_s_p_s(tmp_path):
     """The RSSR with a telescopic coupler (a P pair along A–B, driven): the chain coupler1,
     coupler2 spins idly about A–B — found and held, not asked for. The rocker follows the
     closed form with the coupler length b(t) = 150 + 5 sin 2πt, to 1e-10."""
-    text = open(kinacc.input.catalog.resolve("rssr"), encoding="utf-8").read()
+    with open(kinacc.input.catalog.resolve("rssr"), encoding="utf-8") as handle:
+        text = handle.read()
     text = text.replace("[ground, crank, coupler, rocker]", "[ground, crank, coupler1, coupler2, rocker]")
     text = text.replace("joins: [crank, coupler]", "joins: [crank, coupler1]")
     text = text.replace("  - {name: B,  type: S, joins: [coupler, rocker],", """  - {name: slide, type: P, joins: [coupler1, coupler2],

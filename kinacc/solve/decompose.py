@@ -24,7 +24,6 @@ from ..model.linkage import Joint, Linkage
 from ..model.motion import Branch, Motion
 from .equations import Problem
 
-
 #: Legs are solved apart only for more unknowns than this: below, one batched Newton over the
 #: whole linkage costs less than the legs' separate passes (planar 3-RPR, 9 unknowns: 0.86×
 #: split; Stewart–Gough, 36: 2.0× at 3,600 samples).
