@@ -40,8 +40,14 @@ def check_figure(path):
         assert data.startswith(b"%PDF-") and b"%%EOF" in data[-64:]
 
 
-@pytest.mark.parametrize("suffix", [".png", ".svg", ".pdf"])
-@pytest.mark.parametrize("example", EXAMPLES)
+#: Examples whose figures take seconds to draw (18 rows of pairs): their SVG and PDF are slow tests.
+LARGE = ("stewart-gough",)
+
+
+@pytest.mark.parametrize("example, suffix", [
+    pytest.param(example, suffix, marks=[pytest.mark.slow] if example in LARGE and suffix != ".png" else [],
+                 id=f"{example}-{suffix}")
+    for example in EXAMPLES for suffix in (".png", ".svg", ".pdf")])
 def test_figures_of_every_example(tmp_path, example, suffix):
     linkage, motion = load(str(shipped()[example]))
     middle = (motion.grid.start + motion.grid.stop) / 2
