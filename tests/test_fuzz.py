@@ -32,7 +32,7 @@ from kinacc.model.expression import ExpressionError, parse_expression
 from tests.test_expr import TREES, _closure, _reference, _text
 
 BASES = {name: (linkage_dir() / f"{name}.yaml").read_text(encoding="utf-8")
-         for name in ("fanuc-200ib", "spherical-four-bar")}
+         for name in ("fanuc-200ib", "spherical-four-bar", "rssr")}
 FAST = settings(max_examples=150, deadline=None,
                 suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
 MANY = settings(max_examples=1500, deadline=None,
