@@ -16,10 +16,10 @@ from hypothesis import strategies as st
 from kinacc.analysis import analyse
 from kinacc.cli import main
 from kinacc.core.errors import InputError
+from kinacc.geometry.transform import axis_frame
 from kinacc.input.loader import load
-from kinacc.input.pair_form import axis_frame
-from kinacc.solve.position import check_reference_closure
 from kinacc.model.linkage import Linkage, Pair
+from kinacc.solve.position import check_reference_closure
 from tests.conftest import ROOT, write
 
 # A planar four-bar, 40/120/80 on 100 mm (the shipped one without the positions).

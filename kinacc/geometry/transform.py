@@ -127,6 +127,24 @@ def from_rotation_translation(R, p):
     return T
 
 
+def axis_frame(axis, point) -> np.ndarray:
+    """A frame with z along the unit vector ``axis`` and origin at ``point``.
+
+    x is the ground axis least aligned with ``axis``, made perpendicular (deterministic): the
+    pair frames of the ``pairs:`` form, of URDF joints and of joint compositions.
+
+    Returns
+    -------
+    frame : ndarray, shape (4, 4)
+    """
+    z = np.asarray(axis, dtype=float)
+    helper = np.eye(3)[int(np.argmin(np.abs(z)))]
+    x = helper - np.dot(helper, z) * z
+    x /= np.linalg.norm(x)
+    y = np.cross(z, x)
+    return from_rotation_translation(np.stack([x, y, z], axis=-1), np.asarray(point, dtype=float))
+
+
 def invert(A2B):
     """Inverse of a rigid transform: ``B2A = [[Rᵀ, −Rᵀ p], [0, 1]]``."""
     A2B = np.asarray(A2B, dtype=float)

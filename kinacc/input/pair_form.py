@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..geometry.transform import from_rotation_translation, invert, screw_motion_z
+from ..geometry.transform import axis_frame, invert, screw_motion_z
 from ..model.linkage import Pair
 from .limits import check_pairs
 from .names import first_look_alike, look_alike_message
@@ -201,13 +201,12 @@ def _joint(kind, name, parent, child, entries, item, units, first: int):
                                         "Hooke's joint has two crossing axes (e.g. [[1, 0, 0], "
                                         "[0, 1, 0]])")
         pairs, virtual = composition.universal(name, parent, child, point, first_axis,
-                                               second_axis, axis_frame)
+                                               second_axis)
     else:
         if "axis" not in entries:
             raise item.error("a cylindrical (C) pair needs 'axis': the direction of its axis")
         pairs, virtual = composition.cylindrical(name, parent, child, point,
-                                                 _axis(entries["axis"], units, quantity),
-                                                 axis_frame)
+                                                 _axis(entries["axis"], units, quantity))
     joint = Joint(name=name, kind=kind, parent=parent, child=child,
                   components=tuple(range(first, first + len(pairs))), centre=point)
     return (pairs, joint), virtual
@@ -228,23 +227,6 @@ def _check_connected(links, pairs, fixed, where: Located) -> None:
         raise where.error(f"link{'s' if len(lost) > 1 else ''} {some(lost)} "
                           f"{'are' if len(lost) > 1 else 'is'} not connected to the fixed link "
                           f"'{fixed}' through any pair")
-
-
-def axis_frame(axis, point) -> np.ndarray:
-    """A frame with z along the unit vector ``axis`` and origin at ``point``.
-
-    x is the ground axis least aligned with ``axis``, made perpendicular (deterministic).
-
-    Returns
-    -------
-    frame : ndarray, shape (4, 4)
-    """
-    z = np.asarray(axis, dtype=float)
-    helper = np.eye(3)[int(np.argmin(np.abs(z)))]
-    x = helper - np.dot(helper, z) * z
-    x /= np.linalg.norm(x)
-    y = np.cross(z, x)
-    return from_rotation_translation(np.stack([x, y, z], axis=-1), np.asarray(point, dtype=float))
 
 
 def _axis(node: Located, units, quantity) -> np.ndarray:

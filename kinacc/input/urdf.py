@@ -7,7 +7,7 @@ its ``<axis>`` (default x), in metres and radians. The zero pose of the chain �
 is a drawing of the arm in the base link's frame; each movable joint on the chain is an axis
 through a point there, which is exactly what the ``pairs:`` form reads
 (:mod:`kinacc.input.pair_form`: ``T_parent→child(q) = F · Z(q) · F⁻¹`` with ``F`` the
-:func:`~kinacc.input.pair_form.axis_frame` of the axis), so a URDF chain becomes the same
+:func:`~kinacc.geometry.transform.axis_frame` of the axis), so a URDF chain becomes the same
 :class:`~kinacc.model.linkage.Pair` objects and no second model:
 
 * ``revolute`` and ``continuous`` → R, ``prismatic`` → P, named as the URDF names the joint;
@@ -32,9 +32,13 @@ import numpy as np
 
 from ..core.errors import InputError
 from ..core.record import frozen
-from ..geometry.transform import from_rotation_translation, invert, rotation_from_rpy
+from ..geometry.transform import (
+    axis_frame,
+    from_rotation_translation,
+    invert,
+    rotation_from_rpy,
+)
 from ..model.linkage import Pair
-from .pair_form import axis_frame
 from .source import clip, read_bounded, suggest
 
 #: Largest URDF file read, in bytes. Real arm descriptions are 10–60 kB (the UR5 of

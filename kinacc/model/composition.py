@@ -35,7 +35,7 @@ import math
 
 import numpy as np
 
-from ..geometry.transform import from_rotation_translation, invert
+from ..geometry.transform import axis_frame, from_rotation_translation, invert
 from .linkage import VIRTUAL_MARK, Pair
 
 _X_AS_Z = from_rotation_translation(np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0],
@@ -125,11 +125,10 @@ def continuous_euler(M, previous) -> np.ndarray:
     return np.unwrap(np.concatenate([previous[None, :], angles]), axis=0)[1:]
 
 
-def universal(name: str, parent: str, child: str, centre, parent_axis, child_axis,
-              axis_frame) -> tuple:
+def universal(name: str, parent: str, child: str, centre, parent_axis, child_axis) -> tuple:
     """The two R pairs of a U joint (module docstring): ``name~1`` about ``parent_axis``,
-    ``name~2`` about ``child_axis``, unit vectors through ``centre`` in the drawing.
-    ``axis_frame(axis, point)`` builds the pair frames as for R pairs."""
+    ``name~2`` about ``child_axis``, unit vectors through ``centre`` in the drawing, in the
+    pair frames of R pairs (:func:`kinacc.geometry.transform.axis_frame`)."""
     (link,) = virtual_links(name, 1)
     pairs = []
     for k, (a, b, axis) in enumerate(((parent, link, parent_axis), (link, child, child_axis)), 1):
@@ -139,7 +138,7 @@ def universal(name: str, parent: str, child: str, centre, parent_axis, child_axi
     return pairs, [link]
 
 
-def cylindrical(name: str, parent: str, child: str, point, axis, axis_frame) -> tuple:
+def cylindrical(name: str, parent: str, child: str, point, axis) -> tuple:
     """The R pair ``name~rotation`` and the P pair ``name~slide`` of a C joint on ``axis``
     through ``point``."""
     (link,) = virtual_links(name, 1)

@@ -26,7 +26,7 @@ from dataclasses import replace
 import numpy as np
 
 from ..core.record import frozen
-from ..geometry.transform import from_rotation_translation
+from ..geometry.transform import axis_frame
 from ..model import composition
 from ..model.linkage import Linkage
 
@@ -53,14 +53,13 @@ class IdleFreedom:
 
 
 def _frame_with(axis_column: int, direction, centre) -> np.ndarray:
-    """A frame at ``centre`` whose column ``axis_column`` (0: x, 2: z) is ``direction``."""
-    d = np.asarray(direction, dtype=float) / np.linalg.norm(direction)
-    helper = np.eye(3)[int(np.argmin(np.abs(d)))]
-    u = helper - np.dot(helper, d) * d
-    u /= np.linalg.norm(u)
-    w = np.cross(d, u)
-    columns = [d, u, w] if axis_column == 0 else [u, w, d]
-    return from_rotation_translation(np.stack(columns, axis=-1), np.asarray(centre, dtype=float))
+    """A frame at ``centre`` whose column ``axis_column`` (0: x, 2: z) is ``direction``: the
+    pair frame of :func:`~kinacc.geometry.transform.axis_frame`, its axes turned cyclically
+    (z, x, y → x, y, z) for x."""
+    frame = axis_frame(np.asarray(direction, dtype=float) / np.linalg.norm(direction), centre)
+    if axis_column == 0:
+        frame[:3, :3] = frame[:3, :3][:, [2, 0, 1]]
+    return frame
 
 
 def idle_freedoms(linkage: Linkage) -> tuple:
