@@ -403,10 +403,11 @@ def listed_positions(linkage: Linkage, q) -> list:
         if joint is None or joint.kind == "C":
             out.append(float(q[comps[0]]))
         else:
+            from .geometry.transform import rotation_vector
             from .solve.chart import joint_transform
 
             R = joint_transform(linkage, joint, np.asarray(q, dtype=float)[None, :])[0, :3, :3]
-            out.append(float(np.arccos(np.clip(0.5 * (np.trace(R) - 1.0), -1.0, 1.0))))
+            out.append(float(np.linalg.norm(rotation_vector(R))))
     return out
 
 

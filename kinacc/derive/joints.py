@@ -31,6 +31,7 @@ import numpy as np
 from ..analysis import Result, parent_paths
 from ..core.record import frozen
 from ..geometry.adams import composed_relative
+from ..geometry.transform import rotation_vector
 from ..model.linkage import Pair
 from ..solve.chart import joint_transform
 
@@ -68,28 +69,9 @@ def joint_motion(result: Result, joint, omega_parent=None) -> JointMotion:
     if omega_parent is None:
         omega_parent = result.twists[joint.parent][:, :3]
     difference = np.cross(omega_parent, omega)
-    R = joint_transform(result.linkage, joint, result.q)[:, :3, :3]
-    rotation, angle = _rotation_vector(R)
+    rotation = rotation_vector(joint_transform(result.linkage, joint, result.q)[:, :3, :3])
+    angle = np.linalg.norm(rotation, axis=-1)
     return JointMotion(joint, omega, alpha, alpha + difference, difference, rotation, angle)
-
-
-def _rotation_vector(R):
-    """Rotation vectors ``θ u`` of rotations ``R`` (N, 3, 3), θ in [0, π]."""
-    cos = np.clip(0.5 * (np.trace(R, axis1=-2, axis2=-1) - 1.0), -1.0, 1.0)
-    angle = np.arccos(cos)
-    axial = np.stack([R[:, 2, 1] - R[:, 1, 2], R[:, 0, 2] - R[:, 2, 0], R[:, 1, 0] - R[:, 0, 1]], -1)
-    sin = 0.5 * np.linalg.norm(axial, axis=-1)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        axis = np.where(sin[:, None] > 1e-7, axial / (2 * sin[:, None]), 0.0)
-    near_pi = (sin <= 1e-7) & (angle > 1.0)      # θ = π: the axis from R + I
-    for k in np.flatnonzero(near_pi):
-        B = R[k] + np.eye(3)
-        column = B[:, int(np.argmax(np.linalg.norm(B, axis=0)))]
-        axis[k] = column / np.linalg.norm(column)
-    small = sin <= 1e-7
-    axis = np.where((small & ~near_pi)[:, None], 0.5 * axial, axis)   # θ ≈ 0: θ u ≈ axial / 2
-    vector = np.where((small & ~near_pi)[:, None], axis, angle[:, None] * axis)
-    return vector, angle
 
 
 class JointView(Result):

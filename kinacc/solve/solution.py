@@ -15,6 +15,7 @@ import math
 import numpy as np
 
 from ..core.record import frozen
+from ..geometry.transform import rotation_vector
 from .equations import Problem
 
 #: Two solutions closer than this (weighted, R angles modulo 2π) are the same.
@@ -93,7 +94,7 @@ def pose_distance(problem: Problem, a, b) -> float:
                     gap = np.linalg.norm((A @ c - B @ c)[:3]) / linkage.length_scale
                     largest = max(largest, float(gap))
             continue
-        cos = np.clip(0.5 * (np.trace(A[:3, :3].T @ B[:3, :3]) - 1.0), -1.0, 1.0)
-        gap = max(math.acos(cos), float(np.linalg.norm(A[:3, 3] - B[:3, 3])) / linkage.length_scale)
+        turn = float(np.linalg.norm(rotation_vector(A[:3, :3].T @ B[:3, :3])))
+        gap = max(turn, float(np.linalg.norm(A[:3, 3] - B[:3, 3])) / linkage.length_scale)
         largest = max(largest, gap)
     return largest
