@@ -196,10 +196,7 @@ def start_configuration(problem: Problem, branch: Branch, prescribed_start, tol=
     one ``branch`` names is taken (:func:`kinacc.solve.branch.select`).
     """
     if branch.near and branch.index is None and branch.name is None:
-        q_near = np.zeros(len(problem.linkage.pairs))
-        for index, value in branch.near.items():
-            q_near[index] = value
-        return solve_start(problem, q_near, prescribed_start, tol)
+        return solve_start(problem, near_guess(problem.linkage, branch), prescribed_start, tol)
     from .solve.branch import enumerate_solutions, select
 
     solutions = enumerate_solutions(problem, prescribed_start, tol)
@@ -209,6 +206,15 @@ def start_configuration(problem: Problem, branch: Branch, prescribed_start, tol=
         raise AnalysisError(error.args[0], t=float(prescribed_start.t[0])) from None
 
 
+def near_guess(linkage: Linkage, branch: Branch) -> np.ndarray:
+    """The configuration ``branch.near`` names (pair index → value), 0 for the other pairs:
+    where Newton starts, shape (n,)."""
+    guess = np.zeros(len(linkage.pairs))
+    for index, value in branch.near.items():
+        guess[index] = value
+    return guess
+
+
 def checked_start(problem: Problem, motion: Motion, branch: Branch, prescribed_start, tol=DEFAULT,
                   counted: bool = False):
     """:func:`start_configuration`, then the mobility check there (:mod:`kinacc.solve.mobility`);
@@ -216,9 +222,7 @@ def checked_start(problem: Problem, motion: Motion, branch: Branch, prescribed_s
     and the input values). ``counted``: the inputs' count is already checked."""
     from .solve.mobility import check_count, unassembled
 
-    guess = np.zeros(len(problem.linkage.pairs))
-    for index, value in branch.near.items():
-        guess[index] = value
+    guess = near_guess(problem.linkage, branch)
     if not counted:
         check_count(problem, prescribed_start, guess, motion, tol)
     try:
@@ -311,9 +315,7 @@ def branches(linkage: Linkage, motion: Motion, at=None) -> dict:
 
     problem = problem_for(linkage, motion)
     here = prescribe(problem, motion, [t])
-    guess = np.zeros(len(linkage.pairs))
-    for index, value in motion.branch.near.items():
-        guess[index] = value
+    guess = near_guess(linkage, motion.branch)
     check_count(problem, here, guess, motion)
     from .solve.decompose import independent_legs
 
@@ -524,32 +526,17 @@ def positions(problem: Problem, motion: Motion, at=None, intervals: int | None =
     from .solve.decompose import independent_legs
 
     legs = independent_legs(problem) if not allow_branch_switch else None
-    if legs is not None and all(leg.branch(branch) is not None for leg in legs):
-        # a parallel mechanism's inverse task: one serial arm per leg (kinacc.solve.decompose)
+    if legs is not None and any(leg.branch(branch) is None for leg in legs):
+        legs = None     # a branch by index or name: the whole linkage's
+    if legs is not None or movable(problem.linkage, problem.held):
+        # parallel legs, S joints: the reported instants are followed among the grid's (so
+        # that none is continued from a far sample, in a far chart)
         if at is not None:
             times = np.union1d(times, at)
-        start = prescribe(problem, motion, times[:1])
-        _count_legs(problem, legs, motion, branch, start, tol)
-        # the whole linkage assembled at the start (its checks and messages), each leg then
-        # followed from there
-        q0 = checked_start(problem, motion, branch, start, tol, counted=True)
-        Q = np.empty((len(times), len(problem.linkage.pairs)))
-        # a leg's residual is weighted by its own (shorter) length scale: converged to a tenth
-        # of the tolerance, the whole linkage's residual stays as small as when solved whole
-        tight = replace(tol, position=0.1 * tol.position)
-        for leg in legs:
-            here = leg.motion(motion)
-            start = Branch(near={k: float(q0[i]) for k, i in enumerate(leg.pairs)})
-            Q[:, list(leg.pairs)] = _follow(leg.problem, here, times, start, tight)
-        if at is None:
-            return times, Q, ()
-        return at, Q[np.searchsorted(times, at)], ()
-    if movable(problem.linkage, problem.held):
-        # S joints: followed in windows, each in charts centred at its start (the reported
-        # instants among the grid's, so that no solution is continued in a far chart)
-        if at is not None:
-            times = np.union1d(times, at)
-        Q = _follow_charted(problem, motion, times, branch, tol, progress)
+        if legs is not None:
+            Q = _follow_legs(problem, legs, motion, times, branch, tol)
+        else:
+            Q = _follow_charted(problem, motion, times, branch, tol, progress)
         if at is None:
             return times, Q, ()
         return at, Q[np.searchsorted(times, at)], ()
@@ -582,6 +569,24 @@ def _follow_in_chunks(problem, motion, times, branch, tol, chunk, progress=None)
     return Q
 
 
+def _follow_legs(problem, legs, motion, times, branch, tol):
+    """A parallel mechanism's inverse task, one serial arm per leg (:mod:`kinacc.solve.decompose`):
+    the whole linkage assembled at the start (its checks and messages), each leg then followed
+    from there, shape (N, n)."""
+    start = prescribe(problem, motion, times[:1])
+    _count_legs(problem, legs, motion, branch, start, tol)
+    q0 = checked_start(problem, motion, branch, start, tol, counted=True)
+    Q = np.empty((len(times), len(problem.linkage.pairs)))
+    # a leg's residual is weighted by its own (shorter) length scale: converged to a tenth
+    # of the tolerance, the whole linkage's residual stays as small as when solved whole
+    tight = replace(tol, position=0.1 * tol.position)
+    for leg in legs:
+        here = leg.motion(motion)
+        near = Branch(near={k: float(q0[i]) for k, i in enumerate(leg.pairs)})
+        Q[:, list(leg.pairs)] = _follow(leg.problem, here, times, near, tight)
+    return Q
+
+
 def _count_legs(problem, legs, motion, branch, start, tol):
     """The inputs' count, leg by leg (each a serial arm's task: cheap); where a leg's is wrong,
     the whole linkage's count (:func:`kinacc.solve.mobility.check_count`) gives the error, in
@@ -595,10 +600,7 @@ def _count_legs(problem, legs, motion, branch, start, tol):
             check_count(leg.problem, prescribe(leg.problem, here, start.t), np.zeros(len(leg.pairs)),
                         here, tol)
     except InputError:
-        guess = np.zeros(len(problem.linkage.pairs))
-        for index, value in branch.near.items():
-            guess[index] = value
-        check_count(problem, start, guess, motion, tol)
+        check_count(problem, start, near_guess(problem.linkage, branch), motion, tol)
         raise
 
 
