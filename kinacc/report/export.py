@@ -401,8 +401,9 @@ def to_dict(result: Result, points=(), verdicts: bool = False, links=False) -> d
     document = {**_header(result.linkage),
                 "samples": list(_samples(result, points, comparison, links)),
                 "branch_switches": _switches(result)}
-    if _idle(result):
-        document["idle_freedoms"] = _idle(result)
+    idle = _idle(result)
+    if idle:
+        document["idle_freedoms"] = idle
     if verdicts:
         document["summary"] = _summary_dict(summary, result.linkage.pairs)
     return document
@@ -441,8 +442,9 @@ def write_json(results, file, points=(), verdicts: bool = False, links=False) ->
         file.write(pending[:-2])
     switches = _switches(first)
     file.write('\n], "branch_switches": ' + (_json_value(switches) if switches else "[]"))
-    if _idle(first):
-        file.write(', "idle_freedoms": ' + _json_value(_idle(first)))
+    idle = _idle(first)
+    if idle:
+        file.write(', "idle_freedoms": ' + _json_value(idle))
     if running is not None:
         file.write(', "summary": ' + _json_value(_summary_dict(running.summary(), linkage.pairs)))
     file.write("}\n")
